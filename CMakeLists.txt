@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(rtb VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Software rasteriser research testbed")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RTB_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(RTB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RTB_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+# Every target of the project gets the same warnings and floating-point rules.
+# -ffp-contract=off: no silent fused multiply-add, so that results do not
+# depend on the compiler's choice of instructions (see docs/conventions.md).
+add_library(rtb_options INTERFACE)
+target_compile_options(rtb_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                             -Wconversion -Wno-sign-conversion
+                                             -ffp-contract=off)
+if(RTB_WERROR)
+  target_compile_options(rtb_options INTERFACE -Werror)
+endif()
+if(RTB_SANITIZE)
+  # Global, so that every object and the final links agree.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(projection)
+add_subdirectory(tools)
+
+if(RTB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,16 @@
+# projection: the viewing metaphor, frustum, keystone, projector model and site files.
+set(RTB_DEFAULT_SITE ${PROJECT_SOURCE_DIR}/sites/gustavianum.toml)
+file(READ ${RTB_DEFAULT_SITE} RTB_DEFAULT_SITE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RTB_DEFAULT_SITE})
+configure_file(src/default_site.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp @ONLY)
+
+add_library(projection
+  src/viewing.cpp
+  src/projector.cpp
+  src/keystone.cpp
+  src/site.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)
+target_include_directories(projection PUBLIC include)
+target_link_libraries(projection
+  PUBLIC glm::glm
+  PRIVATE rtb_options fmt::fmt tomlplusplus::tomlplusplus)

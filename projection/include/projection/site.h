@@ -1,0 +1,71 @@
+// Site files: the measured physical set-up in TOML (sites/*.toml), and everything
+// the projection library derives from it.
+//
+// Schema (metres, world frame, z up; every key below is the only spelling accepted,
+// and an unknown key is an error):
+//   [window]    centre, normal, up (3 numbers each), width, height (numbers > 0)
+//   [viewer]    eye (3 numbers)
+//   [frustum]   far (> 0; glFrustum far = d + far), near (optional, explicit near distance)
+//   [projector] optional: position, look_at, up_hint (3 numbers), throw_ratio (> 0),
+//               resolution (2 integers), lens_shift (2 numbers, default [0, 0]),
+//               keystone ("exact" | "paper" | "paper-printed" | "none", default "exact"),
+//               z_row ("paper" | "normalised" | "near-exact", default by mode; an
+//               extension of the schema in ARCHITECTURE.md)
+// Numbers may be written as integers; they must be finite and at most kMaxMagnitude
+// in absolute value. Without [projector] the keystone is "none".
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <projection/keystone.h>
+#include <projection/matrix.h>
+#include <projection/projector.h>
+#include <projection/viewing.h>
+
+namespace projection {
+
+// Largest absolute value accepted for any number in a site file (10 km).
+inline constexpr double kMaxMagnitude = 1e4;
+
+struct Site {
+  std::string file; // the path as given, or the name of the built-in default
+  ViewingInput viewing;
+  std::optional<Projector> projector;
+  KeystoneMode keystone = KeystoneMode::None;
+  std::optional<ZRow> zRow;
+  // Line of each field ("window.up") in the file, for error messages.
+  std::map<std::string, int, std::less<>> lines;
+
+  int lineOf(std::string_view field) const;
+};
+
+// Parses and validates the form of a site (keys, types, ranges). `file` names the
+// source in errors. Throws InputError.
+Site parseSite(std::string_view text, const std::string& file);
+// Reads and parses a site file. Throws InputError (also for a missing file).
+Site loadSite(const std::string& path);
+
+// The default site, sites/gustavianum.toml, built into the library.
+inline constexpr std::string_view kDefaultSiteName = "sites/gustavianum.toml";
+std::string_view defaultSiteText();
+Site defaultSite();
+
+// Everything derived from a site.
+struct SiteProjection {
+  Site site;
+  Viewing viewing;
+  std::optional<ProjectorModel> projector;
+  Keystone keystone;
+  dmat4 clipFromWorld{1.0}; // keystone * frustum * T
+};
+
+// Computes the viewing, projector and keystone of a site. A set-up that cannot work
+// (d <= 0, up not perpendicular to normal, a projector looking away, ...) throws
+// InputError naming the file, the line and the field.
+SiteProjection projectSite(const Site& site);
+
+} // namespace projection

@@ -1,0 +1,21 @@
+# One Catch2 runner for the whole suite, its cases tagged by library
+# ([projection], [tools], ...) and registered one by one with CTest.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_executable(rtb_tests
+  main.cpp
+  projection/viewing_test.cpp
+  projection/kooima_test.cpp
+  projection/projector_test.cpp
+  projection/keystone_test.cpp
+  projection/site_test.cpp
+  tools/explain_test.cpp)
+target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtb_tests PRIVATE projection rtb_commands rtb_options Catch2::Catch2
+                                        nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(rtb_tests PRIVATE
+  RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
+  RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(rtb_tests rtb)
+catch_discover_tests(rtb_tests)

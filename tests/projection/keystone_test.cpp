@@ -1,0 +1,276 @@
+// Keystone correction (eq. 13-14): the printed matrix, the corrected one, the exact
+// homography, and what each does to w and depth.
+#include <numbers>
+
+#include <catch2/catch.hpp>
+
+#include <projection/errors.h>
+#include <projection/keystone.h>
+#include <projection/site.h>
+
+#include "projection/test_sites.h"
+
+using namespace projection;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+// Eq. 13: the pre-distorted position (xc, yc) of the undistorted (x, y), all lengths
+// in one unit.
+dvec2 eq13(double D, double alpha, double x, double y) {
+  const double den = D + std::sin(alpha) * y;
+  return dvec2(D * x / den, D * std::cos(alpha) * y / den);
+}
+
+dvec2 applyXY(const dmat4& K, double x, double y) {
+  const dvec4 c = K * dvec4(x, y, 0.0, 1.0);
+  return dvec2(c.x, c.y) / c.w;
+}
+
+// A window on the table, a projector at its foot tilted by `tiltDeg` from the normal, its
+// optical axis through the window centre: the paper's own geometry (pure vertical tilt).
+struct PaperGeometry {
+  Viewing viewing;
+  Projector projector;
+};
+
+PaperGeometry paperGeometry(double tiltDeg, double D, double throwRatio) {
+  ViewingInput in;
+  in.window = Window{dvec3(0, 0, 0.8), dvec3(0, 0, 1), dvec3(0, 1, 0), 0.6, 1.6};
+  in.eye = dvec3(0.3, -1.5, 3.0);
+  in.farDistance = 10.0;
+  PaperGeometry g{computeViewing(in), {}};
+  const double a = tiltDeg * std::numbers::pi / 180.0;
+  g.projector.position = in.window.centre + D * dvec3(0.0, -std::sin(a), std::cos(a));
+  g.projector.lookAt = in.window.centre;
+  g.projector.upHint = dvec3(0, 1, 0); // image up runs along the table, away from the projector
+  g.projector.throwRatio = throwRatio;
+  g.projector.resolution = glm::ivec2(1024, 768);
+  return g;
+}
+
+} // namespace
+
+TEST_CASE("the printed matrix violates eq. 13, the corrected one satisfies it",
+          "[projection][keystone]") {
+  std::mt19937_64 rng(13);
+  int printedWrong = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double D = testing::uniform(rng, 1.0, 6.0);
+    const double alpha = testing::uniform(rng, -1.2, 1.2);
+    const double x = testing::uniform(rng, -0.8, 0.8), y = testing::uniform(rng, -0.8, 0.8);
+    const dvec2 want = eq13(D, alpha, x, y);
+    REQUIRE(glm::length(applyXY(paperCorrectedMatrix(D, alpha), x, y) - want) < 1e-12);
+    if (glm::length(applyXY(paperPrintedMatrix(D, alpha), x, y) - want) > 1e-3)
+      ++printedWrong;
+  }
+  REQUIRE(printedWrong > 190);
+  // The printed layout is right only when read as an OpenGL column-major array.
+  const dmat4 printed = paperPrintedMatrix(3.0, 0.7);
+  REQUIRE(testing::maxAbsDiff(glm::transpose(printed), paperCorrectedMatrix(3.0, 0.7)) == 0.0);
+  // Read with column vectors, the printed matrix is affine: it shifts y instead of
+  // dividing by D + sin(a) y, so it cannot make a trapezoid.
+  REQUIRE(row(printed, 3) == dvec4(0, 0, 0, 3.0));
+}
+
+TEST_CASE("paper mode: eq. 13 made exact in NDC by the unit normalisation",
+          "[projection][keystone]") {
+  const PaperGeometry g = paperGeometry(55.0, 3.5, 2.2);
+  const ProjectorModel pm(g.projector);
+  const Keystone k = computeKeystone(KeystoneMode::Paper, std::nullopt, g.viewing, &pm);
+  REQUIRE(k.paper);
+  const PaperParameters& pp = *k.paper;
+  REQUIRE_THAT(pp.D, WithinAbs(3.5, 1e-12));
+  REQUIRE_THAT(pp.alpha, WithinAbs(55.0 * std::numbers::pi / 180.0, 1e-12));
+  REQUIRE_THAT(pp.Dn, WithinAbs(2.0 * 3.5 / 1.6, 1e-12));
+  const double Wp = 3.5 / 2.2, Hp = Wp * 768.0 / 1024.0; // projector image at distance D
+  for (double qx : {-1.0, -0.3, 0.0, 0.6, 1.0})
+    for (double qy : {-1.0, -0.5, 0.0, 0.4, 1.0}) {
+      // Eq. 13 in metres, with y from the axis hit (the window centre here) ...
+      const dvec2 xc = eq13(pp.D, pp.alpha, qx * 0.3, qy * 0.8);
+      // ... is what K does in NDC, once xc is read in projector NDC.
+      const dvec2 want(xc.x / (0.5 * Wp), xc.y / (0.5 * Hp));
+      REQUIRE(glm::length(applyXY(k.matrix, qx, qy) - want) < 1e-12);
+    }
+  // Without the normalisation (D in metres against y in NDC) eq. 13 is off.
+  const double sloppy = applyXY(paperCorrectedMatrix(pp.D, pp.alpha), 1.0, 1.0).x * pp.scaleX;
+  REQUIRE(std::abs(sloppy - applyXY(k.matrix, 1.0, 1.0).x) > 1e-3);
+}
+
+TEST_CASE("exact lands every window point where it should, default site",
+          "[projection][keystone]") {
+  const SiteProjection sp = projectSite(defaultSite());
+  REQUIRE(sp.keystone.mode == KeystoneMode::Exact);
+  const Plane plane{sp.viewing.C, sp.viewing.n};
+  double worst = 0.0;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) {
+      const dvec3 Q = sp.viewing.windowPoint(dvec2(-1.0 + i / 20.0, -1.0 + j / 20.0));
+      const dvec2 p = dvec2(transformPoint(sp.clipFromWorld, Q));
+      const auto lit = sp.projector->litPoint(p, plane);
+      REQUIRE(lit);
+      worst = std::max(worst, glm::length(*lit - Q));
+    }
+  INFO("worst landing error " << worst << " m");
+  REQUIRE(worst < 1e-9);
+}
+
+TEST_CASE("exact closes the loop through the projector for random sites",
+          "[projection][keystone]") {
+  std::mt19937_64 rng(1024);
+  for (int trial = 0; trial < 300; ++trial) {
+    const testing::RandomSetup s = testing::randomSetup(rng);
+    const Viewing& v = s.viewing;
+    const ProjectorModel pm(s.projector);
+    const Keystone k = computeKeystone(KeystoneMode::Exact, std::nullopt, v, &pm);
+    const dmat4 clipFromWorld = k.matrix * v.clipFromView * v.viewFromWorld;
+    const Plane plane{v.C, v.n};
+    for (int n = 0; n < 30; ++n) {
+      const dvec2 q(testing::uniform(rng, -1, 1), testing::uniform(rng, -1, 1));
+      const dvec3 Q = v.windowPoint(q);
+      // On the window: the pixel it is drawn at lights it.
+      const auto lit = pm.litPoint(dvec2(transformPoint(clipFromWorld, Q)), plane);
+      REQUIRE(lit);
+      INFO("trial " << trial << ", landing error " << glm::length(*lit - Q));
+      REQUIRE(glm::length(*lit - Q) < 1e-9);
+      // Off the window: the pixel lights the point where the eye ray through X crosses it.
+      const dvec3 X = v.VP + testing::uniform(rng, 0.3, 3.0) * (Q - v.VP);
+      const auto litX = pm.litPoint(dvec2(transformPoint(clipFromWorld, X)), plane);
+      REQUIRE(litX);
+      REQUIRE(glm::length(*litX - Q) < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("exact equals paper for a pure vertical tilt on the optical axis",
+          "[projection][keystone]") {
+  for (double tilt : {0.0, 20.0, 45.0, 62.0})
+    for (double throwRatio : {1.2, 2.8}) {
+      const PaperGeometry g = paperGeometry(tilt, 3.85, throwRatio);
+      const ProjectorModel pm(g.projector);
+      const Keystone paper = computeKeystone(KeystoneMode::Paper, std::nullopt, g.viewing, &pm);
+      const Keystone exact = computeKeystone(KeystoneMode::Exact, std::nullopt, g.viewing, &pm);
+      REQUIRE(std::abs(paper.paper->horizontalTilt) < 1e-15);
+      for (double qx = -1.0; qx <= 1.0; qx += 0.25)
+        for (double qy = -1.0; qy <= 1.0; qy += 0.25) {
+          INFO("tilt " << tilt << " q " << qx << ", " << qy);
+          REQUIRE(glm::length(applyXY(paper.matrix, qx, qy) - applyXY(exact.matrix, qx, qy)) <
+                  1e-12);
+        }
+    }
+  // ... and differs once the tilt has a horizontal part.
+  PaperGeometry g = paperGeometry(50.0, 3.85, 2.0);
+  g.projector.position.x += 1.0;
+  const ProjectorModel pm(g.projector);
+  const Keystone paper = computeKeystone(KeystoneMode::Paper, std::nullopt, g.viewing, &pm);
+  const Keystone exact = computeKeystone(KeystoneMode::Exact, std::nullopt, g.viewing, &pm);
+  REQUIRE(glm::length(applyXY(paper.matrix, 1.0, 1.0) - applyXY(exact.matrix, 1.0, 1.0)) > 1e-3);
+}
+
+TEST_CASE("keystone keeps w' > 0 and depth order per pixel", "[projection][keystone]") {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 200; ++trial) {
+    const testing::RandomSetup s = testing::randomSetup(rng);
+    const Viewing& v = s.viewing;
+    const ProjectorModel pm(s.projector);
+    const dmat3 G = windowNdcFromProjectorNdc(v, pm);
+    for (ZRow zRow : {ZRow::Paper, ZRow::Normalised, ZRow::NearExact}) {
+      const Keystone k = computeKeystone(KeystoneMode::Exact, zRow, v, &pm);
+      const dmat4 clipFromWorld = k.matrix * v.clipFromView * v.viewFromWorld;
+      for (int n = 0; n < 20; ++n) {
+        // A projector pixel, the window point it lights, and points along the eye ray
+        // through that point, nearest first.
+        const dvec2 p(testing::uniform(rng, -1, 1), testing::uniform(rng, -1, 1));
+        const dvec3 qh = G * dvec3(p, 1.0);
+        const dvec3 Q = v.windowPoint(dvec2(qh) / qh.z);
+        double previous = -std::numeric_limits<double>::infinity();
+        for (double t = 1.0; t <= v.far / v.d; t *= 1.7) {
+          const dvec4 c = clipFromWorld * dvec4(v.VP + t * (Q - v.VP), 1.0);
+          REQUIRE(c.w > 0.0);
+          REQUIRE(glm::length(dvec2(c) / c.w - p) < 1e-9); // the same pixel all along
+          const double z = c.z / c.w;
+          REQUIRE(z > previous);
+          previous = z;
+          if (zRow != ZRow::Paper) // these rows clip nothing the frustum keeps
+            REQUIRE(std::abs(z) <= 1.0 + 1e-12);
+          if (zRow == ZRow::NearExact && t == 1.0) // the window is the near plane
+            REQUIRE_THAT(z, WithinAbs(-1.0, 1e-12));
+        }
+      }
+      REQUIRE(k.depth.orderingKept);
+      REQUIRE(k.depth.gMin > 0.0);
+      if (zRow != ZRow::Paper)
+        REQUIRE_FALSE(k.depth.clipsKeptGeometry);
+      if (zRow == ZRow::NearExact) {
+        REQUIRE_THAT(k.depth.nearNdcMin, WithinAbs(-1.0, 1e-12));
+        REQUIRE_THAT(k.depth.nearNdcMax, WithinAbs(-1.0, 1e-12));
+        REQUIRE_THAT(k.depth.farNdcMax, WithinAbs(1.0, 1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("the paper's z row changes depth range across the image", "[projection][keystone]") {
+  const PaperGeometry g = paperGeometry(62.0, 3.85, 2.8);
+  const ProjectorModel pm(g.projector);
+  const Keystone paper = computeKeystone(KeystoneMode::Paper, std::nullopt, g.viewing, &pm);
+  // g = w'/w is about Dn = 2 D / height; z is divided by it: most of the range is lost,
+  // and by different amounts at the near and far end of the table.
+  REQUIRE(paper.depth.gMin > 3.0);
+  REQUIRE(paper.depth.rangeUsedMax < 0.35);
+  REQUIRE(paper.depth.nearNdcMax - paper.depth.nearNdcMin > 0.01);
+  REQUIRE(paper.depth.effectiveNearMin < g.viewing.near);
+  const Keystone exact = computeKeystone(KeystoneMode::Exact, ZRow::Paper, g.viewing, &pm);
+  // With g below 1 somewhere, the paper's row pushes the near plane past -1 there:
+  // geometry the frustum keeps gets clipped.
+  REQUIRE(exact.depth.gMin < 1.0);
+  REQUIRE(exact.depth.clipsKeptGeometry);
+}
+
+TEST_CASE("set-ups whose keystone cannot work are rejected", "[projection][keystone]") {
+  auto fieldOf = [](const PaperGeometry& g, KeystoneMode mode) -> std::string {
+    try {
+      const ProjectorModel pm(g.projector);
+      computeKeystone(mode, std::nullopt, g.viewing, &pm);
+    } catch (const SetupError& e) {
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  PaperGeometry g = paperGeometry(50.0, 3.0, 2.0);
+  REQUIRE(fieldOf(g, KeystoneMode::Exact) == "(accepted)");
+  // Below the table.
+  PaperGeometry below = g;
+  below.projector.position.z = 0.5;
+  REQUIRE(fieldOf(below, KeystoneMode::Exact) == "projector.position");
+  REQUIRE(fieldOf(below, KeystoneMode::Paper) == "projector.position");
+  // Looking up, away from the table.
+  PaperGeometry away = g;
+  away.projector.lookAt = g.projector.position + dvec3(0, 0, 1) + dvec3(0, 0.1, 0);
+  REQUIRE(fieldOf(away, KeystoneMode::Exact) == "projector.look_at");
+  REQUIRE(fieldOf(away, KeystoneMode::Paper) == "projector.look_at");
+  // Grazing: the top of the image runs above the horizon, so w' changes sign.
+  PaperGeometry grazing = paperGeometry(84.0, 3.0, 0.8);
+  REQUIRE(fieldOf(grazing, KeystoneMode::Exact) == "projector.look_at");
+  // No projector at all.
+  REQUIRE_THROWS_AS(computeKeystone(KeystoneMode::Exact, std::nullopt, g.viewing, nullptr),
+                    SetupError);
+}
+
+TEST_CASE("keystone matrices that mix z into x, y or w, or are singular, are rejected",
+          "[projection][keystone]") {
+  const Viewing v = paperGeometry(50.0, 3.0, 2.0).viewing;
+  REQUIRE_NOTHROW(analyseKeystone(dmat4(1.0), v, "matrix"));
+  dmat4 leak(1.0);
+  leak[2][3] = 0.1; // z feeds w
+  REQUIRE_THROWS_AS(analyseKeystone(leak, v, "matrix"), SetupError);
+  dmat4 singular(1.0);
+  singular[0][0] = 0.0;
+  REQUIRE_THROWS_AS(analyseKeystone(singular, v, "matrix"), SetupError);
+  dmat4 flipsW(1.0);
+  flipsW[1][3] = 2.0; // w' = 2 y + w changes sign at y = -1/2
+  REQUIRE_THROWS_AS(analyseKeystone(flipsW, v, "matrix"), SetupError);
+  dmat4 reversesDepth(1.0);
+  reversesDepth[2][2] = -1.0;
+  REQUIRE_THROWS_AS(analyseKeystone(reversesDepth, v, "matrix"), SetupError);
+}
