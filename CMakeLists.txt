@@ -34,6 +34,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(projection)
+add_subdirectory(raster)
 add_subdirectory(tools)
 
 if(RTB_BUILD_TESTS)

@@ -1,0 +1,24 @@
+# raster: the from-scratch SIMD rasteriser. Knows matrices, clip planes and buffers;
+# nothing of sites or meshes.
+find_package(hwy REQUIRED)
+find_package(TBB REQUIRED)
+
+add_library(raster
+  src/isa.cpp
+  src/framebuffer.cpp
+  src/draw.cpp
+  src/vertex.cpp
+  src/clip.cpp
+  src/setup.cpp
+  src/bin.cpp
+  src/kernels.cpp # rasterize-inl.h, depth-inl.h, shade-inl.h per SIMD target
+  src/resolve.cpp
+  src/pipeline.cpp)
+target_include_directories(raster PUBLIC include PRIVATE src)
+target_link_libraries(raster
+  PUBLIC glm::glm
+  PRIVATE rtb_options hwy::hwy TBB::tbb)
+# The targets: HWY_SCALAR as the portable baseline on every compiler (instead of
+# EMU128), SSE4, AVX2, AVX-512; SSSE3 adds nothing over SSE4 here.
+set_source_files_properties(src/kernels.cpp PROPERTIES
+  COMPILE_DEFINITIONS "HWY_BROKEN_EMU128=1;HWY_DISABLED_TARGETS=HWY_SSSE3")

@@ -1,0 +1,72 @@
+// The render target: RGBA8 colour, float window depth, uint32 primitive id.
+//
+// Conventions (docs/conventions.md): GL window coordinates, origin at the bottom-left
+// corner, x right, y up; pixel (x, y) covers [x, x+1] x [y, y+1] and is sampled at its
+// centre (x + 0.5, y + 0.5). Depth is window depth in [0, 1] (1 = far), cleared to 1.
+// The primitive id of a pixel is the index, in its draw call's index list divided by 3
+// plus the draw's primitiveBase, of the triangle that wrote it; kNoPrimitive where none did.
+//
+// Storage is internal: pixels are kept in 8 x 8 blocks, each block's 64 pixels
+// contiguous (row-major inside the block), blocks row-major. Use the accessors, or
+// resolve.h for linear, top-down images.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace raster {
+
+inline constexpr uint32_t kNoPrimitive = 0xFFFFFFFFu;
+// Largest width or height of a target. The fixed-point edge functions are proven not
+// to overflow up to this size (docs/raster.md, "Fixed point").
+inline constexpr int kMaxTargetSize = 8192;
+inline constexpr int kBlockSize = 8;
+inline constexpr int kBlockPixels = kBlockSize * kBlockSize;
+
+// RGBA8 packed as r | g << 8 | b << 16 | a << 24.
+inline constexpr uint32_t packRgba8(uint32_t r, uint32_t g, uint32_t b, uint32_t a) {
+  return r | (g << 8) | (b << 16) | (a << 24);
+}
+
+class Framebuffer {
+public:
+  // Throws std::invalid_argument unless 1 <= width, height <= kMaxTargetSize.
+  Framebuffer(int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int blocksX() const { return blocksX_; }
+  int blocksY() const { return blocksY_; }
+
+  void clear(uint32_t rgba = packRgba8(0, 0, 0, 255), float depth = 1.0f);
+
+  uint32_t color(int x, int y) const { return color_[index(x, y)]; }
+  float depth(int x, int y) const { return depth_[index(x, y)]; }
+  uint32_t primitive(int x, int y) const { return prim_[index(x, y)]; }
+
+  // Offset of pixel (x, y) in the internal arrays.
+  size_t index(int x, int y) const {
+    const size_t block = static_cast<size_t>(y / kBlockSize) * blocksX_ + x / kBlockSize;
+    return block * kBlockPixels + (y % kBlockSize) * kBlockSize + (x % kBlockSize);
+  }
+  // The first pixel of block (bx, by) in the internal arrays.
+  size_t blockOffset(int bx, int by) const {
+    return (static_cast<size_t>(by) * blocksX_ + bx) * kBlockPixels;
+  }
+
+  uint32_t* colorData() { return color_.data(); }
+  float* depthData() { return depth_.data(); }
+  uint32_t* primData() { return prim_.data(); }
+  const uint32_t* colorData() const { return color_.data(); }
+  const float* depthData() const { return depth_.data(); }
+  const uint32_t* primData() const { return prim_.data(); }
+
+private:
+  int width_, height_, blocksX_, blocksY_;
+  std::vector<uint32_t> color_;
+  std::vector<float> depth_;
+  std::vector<uint32_t> prim_;
+};
+
+} // namespace raster

@@ -1,0 +1,66 @@
+// The rasteriser: vertex -> clip -> setup -> bin -> rasterise -> depth -> shade -> resolve.
+//
+//   Rasterizer r({.isa = Isa::Avx2, .threads = 2});
+//   Framebuffer fb(1024, 768);
+//   fb.clear();
+//   FrameStats s = r.draw(fb, draws);
+//
+// Output (colour, depth, primitive id) is bit-identical for every Isa, thread count and
+// tile size. Conventions: framebuffer.h and draw.h; the stages: docs/raster.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include <raster/draw.h>
+#include <raster/framebuffer.h>
+#include <raster/isa.h>
+
+namespace raster {
+
+struct RasterOptions {
+  Isa isa = bestIsa();
+  int threads = 0;   // 0: all hardware threads
+  int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
+};
+
+struct StageTimes {
+  double vertex = 0, clip = 0, setup = 0, bin = 0, rasterize = 0; // milliseconds
+  double total() const { return vertex + clip + setup + bin + rasterize; }
+};
+
+struct FrameStats {
+  Isa isa = Isa::Scalar;
+  int threads = 1;
+  uint64_t submitted = 0;    // triangles in the draw calls
+  uint64_t afterClip = 0;    // triangles out of the clipper (rejected ones gone, clipped
+                             // polygons split into triangles)
+  uint64_t afterCull = 0;    // of those, not back-face culled and not of zero area
+  uint64_t clipped = 0;      // submitted triangles that needed real clipping
+  uint64_t pixelsShaded = 0; // fragments that passed the depth test
+  StageTimes ms;
+};
+
+class Rasterizer {
+public:
+  // Throws std::invalid_argument for an Isa this CPU lacks, threads < 0 or a bad tile size.
+  explicit Rasterizer(RasterOptions options = {});
+  ~Rasterizer();
+  Rasterizer(Rasterizer&&) noexcept;
+  Rasterizer& operator=(Rasterizer&&) noexcept;
+
+  const RasterOptions& options() const { return options_; }
+
+  // Draws the calls in order into fb. Throws std::invalid_argument for malformed draw
+  // calls (index out of range, attribute arrays of the wrong size, a Textured draw
+  // without a texture).
+  FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws);
+
+private:
+  RasterOptions options_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace raster

@@ -1,0 +1,135 @@
+// clip: trivial accept and reject by outcodes; Sutherland-Hodgman clipping in double
+// against the guard band, near, far, w > 0 and the user planes, for the rest.
+//
+// Every clipped vertex carries its barycentric coordinates in the submitted triangle,
+// so setup can interpolate the original attributes exactly. An edge shared by two
+// triangles is always cut from the same end (the lexicographically smaller vertex),
+// so both get bit-identical points and the mesh stays watertight.
+#include <algorithm>
+#include <cmath>
+
+#include "stages.h"
+
+namespace raster::detail {
+namespace {
+
+struct PolyVertex {
+  glm::dvec4 clip;
+  glm::dvec3 bary;
+  double user[kMaxClipPlanes];
+};
+
+double planeDistance(const PolyVertex& v, int plane, const Viewport& vp) {
+  const glm::dvec4& c = v.clip;
+  switch (plane) {
+  case 0:
+    return c.x + vp.guardX * c.w;
+  case 1:
+    return vp.guardX * c.w - c.x;
+  case 2:
+    return c.y + vp.guardY * c.w;
+  case 3:
+    return vp.guardY * c.w - c.y;
+  case 4:
+    return c.z + c.w;
+  case 5:
+    return c.w - c.z;
+  case 6:
+    return c.w - static_cast<double>(kMinW);
+  default:
+    return v.user[plane - kFixedPlanes];
+  }
+}
+
+bool lexLess(const PolyVertex& a, const PolyVertex& b) {
+  for (int k = 0; k < 4; ++k)
+    if (a.clip[k] != b.clip[k])
+      return a.clip[k] < b.clip[k];
+  return std::lexicographical_compare(a.user, a.user + kMaxClipPlanes, b.user,
+                                      b.user + kMaxClipPlanes);
+}
+
+// The point where the edge a-b crosses the plane (da, db: distances, opposite signs).
+PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double db) {
+  if (lexLess(b, a))
+    return intersect(b, db, a, da);
+  const double t = da / (da - db);
+  PolyVertex r;
+  r.clip = a.clip + t * (b.clip - a.clip);
+  r.bary = a.bary + t * (b.bary - a.bary);
+  for (int i = 0; i < kMaxClipPlanes; ++i)
+    r.user[i] = a.user[i] + t * (b.user[i] - a.user[i]);
+  return r;
+}
+
+bool finite(const glm::vec4& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
+
+} // namespace
+
+void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVertices& v,
+                   const Viewport& vp, uint32_t first, uint32_t last,
+                   std::vector<RasterTriangle>& out, ClipCounts& counts) {
+  static const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
+  for (uint32_t t = first; t < last; ++t) {
+    const uint32_t idx[3] = {draw.indices[3 * t], draw.indices[3 * t + 1], draw.indices[3 * t + 2]};
+    const uint32_t c0 = v.outcodes[idx[0]], c1 = v.outcodes[idx[1]], c2 = v.outcodes[idx[2]];
+    if (c0 & c1 & c2)
+      continue; // all three outside one plane
+    if (!finite(v.clip[idx[0]]) || !finite(v.clip[idx[1]]) || !finite(v.clip[idx[2]]))
+      continue; // nothing sensible to draw
+    if ((c0 | c1 | c2) == 0) {
+      RasterTriangle r;
+      for (int k = 0; k < 3; ++k) {
+        r.clip[k] = v.clip[idx[k]];
+        r.bary[k] = kCorner[k];
+      }
+      r.draw = drawIndex;
+      r.triangle = t;
+      out.push_back(r);
+      continue;
+    }
+    ++counts.clipped;
+    PolyVertex* in = bufA;
+    PolyVertex* next = bufB;
+    int n = 3;
+    for (int k = 0; k < 3; ++k) {
+      in[k].clip = glm::dvec4(v.clip[idx[k]]);
+      in[k].bary = glm::dvec3(kCorner[k]);
+      for (int i = 0; i < kMaxClipPlanes; ++i)
+        in[k].user[i] = v.planeDistances[idx[k] * kMaxClipPlanes + i];
+    }
+    const uint32_t planes = c0 | c1 | c2;
+    for (int p = 0; p < kAllPlanes && n >= 3; ++p) {
+      if (!(planes & (1u << p)))
+        continue;
+      int m = 0;
+      for (int k = 0; k < n; ++k) {
+        const PolyVertex& a = in[k];
+        const PolyVertex& b = in[(k + 1) % n];
+        const double da = planeDistance(a, p, vp), db = planeDistance(b, p, vp);
+        if (da >= 0.0)
+          next[m++] = a;
+        if ((da >= 0.0) != (db >= 0.0))
+          next[m++] = intersect(a, da, b, db);
+      }
+      std::swap(in, next);
+      n = m;
+    }
+    for (int k = 1; k + 1 < n; ++k) { // fan
+      RasterTriangle r;
+      const PolyVertex* pv[3] = {&in[0], &in[k], &in[k + 1]};
+      for (int j = 0; j < 3; ++j) {
+        r.clip[j] = glm::vec4(pv[j]->clip);
+        r.bary[j] = glm::vec3(pv[j]->bary);
+      }
+      r.draw = drawIndex;
+      r.triangle = t;
+      out.push_back(r);
+    }
+  }
+}
+
+} // namespace raster::detail

@@ -1,0 +1,55 @@
+// The rasteriser's SIMD kernels, compiled once per Highway target by foreach_target:
+// HWY_SCALAR (the one-lane reference), SSE4, AVX2 and AVX3 (AVX-512). The sources are
+// the stage files rasterize-inl.h, depth-inl.h and shade-inl.h. CMake sets
+// HWY_BROKEN_EMU128 so that the portable baseline is always the one-lane HWY_SCALAR,
+// whatever the compiler, and leaves SSSE3 out.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels.cpp"
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "rasterize-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace raster::detail::HWY_NAMESPACE {
+
+uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs& in, const TileRect& rect,
+                           Framebuffer& fb) {
+  return rasterizeTriangleImpl(t, in, rect, fb);
+}
+
+} // namespace raster::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <stdexcept>
+
+namespace raster::detail {
+
+RasterizeTriangleFn rasterizeKernel(Isa isa) {
+  switch (isa) {
+#if HWY_TARGETS & HWY_SCALAR
+  case Isa::Scalar:
+    return &N_SCALAR::rasterizeTriangle;
+#endif
+#if HWY_TARGETS & HWY_SSE4
+  case Isa::Sse4:
+    return &N_SSE4::rasterizeTriangle;
+#endif
+#if HWY_TARGETS & HWY_AVX2
+  case Isa::Avx2:
+    return &N_AVX2::rasterizeTriangle;
+#endif
+#if HWY_TARGETS & HWY_AVX3
+  case Isa::Avx512:
+    return &N_AVX3::rasterizeTriangle;
+#endif
+  default:
+    break;
+  }
+  throw std::invalid_argument("the rasteriser was not compiled for ISA " +
+                              std::string(toString(isa)));
+}
+
+} // namespace raster::detail
+#endif

@@ -1,0 +1,227 @@
+// The pipeline: runs the stages over the draw calls with oneTBB.
+//
+// Work is split into chunks of fixed size, independent of the thread count, and the
+// chunks' outputs are joined in chunk order, so every stage sees the triangles in
+// submission order whatever the number of threads: the output is the same for all.
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <raster/pipeline.h>
+
+#include "stages.h"
+
+namespace raster {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr uint32_t kTrianglesPerChunk = 4096;
+constexpr size_t kVerticesPerChunk = 16384;
+
+void validate(const DrawCall& d, size_t index) {
+  auto fail = [&](const std::string& why) {
+    throw std::invalid_argument("draw call " + std::to_string(index) + ": " + why);
+  };
+  const size_t n = d.positions.size();
+  if (d.indices.size() % 3 != 0)
+    fail("the index count is not a multiple of 3");
+  for (uint32_t i : d.indices)
+    if (i >= n)
+      fail("index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+  if (!d.normals.empty() && d.normals.size() != n)
+    fail("normals must be empty or one per position");
+  if (!d.colors.empty() && d.colors.size() != n)
+    fail("colours must be empty or one per position");
+  if (!d.uvs.empty() && d.uvs.size() != n)
+    fail("texture coordinates must be empty or one per position");
+  if (d.state.shading == Shading::Textured) {
+    if (d.state.texture == nullptr || d.state.texture->levels.empty() ||
+        d.state.texture->packed.empty())
+      fail("textured shading needs a texture made by Texture::fromRgba8");
+    if (d.uvs.empty())
+      fail("textured shading needs texture coordinates");
+  }
+}
+
+template <class T>
+void concatenate(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
+  size_t total = 0;
+  for (const auto& p : parts)
+    total += p.size();
+  out.clear();
+  out.reserve(total);
+  for (const auto& p : parts)
+    out.insert(out.end(), p.begin(), p.end());
+}
+
+} // namespace
+
+struct Rasterizer::Impl {
+  tbb::task_arena arena;
+  detail::RasterizeTriangleFn kernel;
+  std::vector<detail::TransformedVertices> vertices;
+  std::vector<std::vector<detail::RasterTriangle>> rasterParts;
+  std::vector<detail::RasterTriangle> raster;
+  std::vector<std::vector<detail::TriangleSetup>> setupParts;
+  std::vector<detail::TriangleSetup> setups;
+  std::vector<std::vector<std::vector<uint32_t>>> bins; // [chunk][tile]
+
+  Impl(int threads, detail::RasterizeTriangleFn k) : arena(threads), kernel(k) {}
+};
+
+Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
+  if (!isaSupported(options.isa))
+    throw std::invalid_argument("this CPU does not support ISA " +
+                                std::string(toString(options.isa)));
+  if (options.threads < 0)
+    throw std::invalid_argument("threads must be >= 0");
+  if (options.tileSize < kBlockSize || options.tileSize > 256 || options.tileSize % kBlockSize != 0)
+    throw std::invalid_argument("tile size must be a multiple of 8 in [8, 256]");
+  if (options_.threads == 0)
+    options_.threads = tbb::info::default_concurrency();
+  impl_ = std::make_unique<Impl>(options_.threads, detail::rasterizeKernel(options.isa));
+}
+
+Rasterizer::~Rasterizer() = default;
+Rasterizer::Rasterizer(Rasterizer&&) noexcept = default;
+Rasterizer& Rasterizer::operator=(Rasterizer&&) noexcept = default;
+
+FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
+  using namespace detail;
+  for (size_t i = 0; i < draws.size(); ++i)
+    validate(draws[i], i);
+  FrameStats stats;
+  stats.isa = options_.isa;
+  stats.threads = options_.threads;
+  const Viewport vp = makeViewport(fb.width(), fb.height());
+  Impl& m = *impl_;
+
+  impl_->arena.execute([&] {
+    // vertex
+    auto t0 = Clock::now();
+    m.vertices.resize(draws.size());
+    for (size_t di = 0; di < draws.size(); ++di) {
+      const DrawCall& d = draws[di];
+      TransformedVertices& tv = m.vertices[di];
+      const size_t n = d.positions.size();
+      tv.clip.resize(n);
+      tv.outcodes.resize(n);
+      tv.planeDistances.assign(n * kMaxClipPlanes, 0.0f);
+      tbb::parallel_for(size_t(0), (n + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](size_t c) {
+        transformVertices(d, vp, c * kVerticesPerChunk, std::min(n, (c + 1) * kVerticesPerChunk),
+                          tv);
+      });
+      stats.submitted += d.indices.size() / 3;
+    }
+    stats.ms.vertex = msSince(t0);
+
+    // clip
+    t0 = Clock::now();
+    struct Chunk {
+      uint32_t draw, first, last;
+    };
+    std::vector<Chunk> chunks;
+    for (uint32_t di = 0; di < draws.size(); ++di) {
+      const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
+      for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
+        chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
+    }
+    m.rasterParts.resize(chunks.size());
+    std::vector<ClipCounts> clipCounts(chunks.size());
+    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
+      m.rasterParts[c].clear();
+      const Chunk& ch = chunks[c];
+      clipTriangles(draws[ch.draw], ch.draw, m.vertices[ch.draw], vp, ch.first, ch.last,
+                    m.rasterParts[c], clipCounts[c]);
+    });
+    concatenate(m.rasterParts, m.raster);
+    for (const ClipCounts& c : clipCounts)
+      stats.clipped += c.clipped;
+    stats.afterClip = m.raster.size();
+    stats.ms.clip = msSince(t0);
+
+    // setup
+    t0 = Clock::now();
+    const size_t setupChunks = (m.raster.size() + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+    m.setupParts.resize(setupChunks);
+    std::vector<SetupCounts> setupCounts(setupChunks);
+    tbb::parallel_for(size_t(0), setupChunks, [&](size_t c) {
+      m.setupParts[c].clear();
+      const size_t first = c * kTrianglesPerChunk;
+      const size_t count = std::min<size_t>(kTrianglesPerChunk, m.raster.size() - first);
+      setupTriangles(m.raster.data() + first, count, draws, vp, m.setupParts[c], setupCounts[c]);
+    });
+    concatenate(m.setupParts, m.setups);
+    uint64_t culled = 0;
+    for (const SetupCounts& c : setupCounts)
+      culled += c.culled;
+    stats.afterCull = stats.afterClip - culled;
+    stats.ms.setup = msSince(t0);
+
+    // bin
+    t0 = Clock::now();
+    TileGrid grid;
+    grid.tileSize = options_.tileSize;
+    grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
+    grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
+    const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
+    const uint32_t count = static_cast<uint32_t>(m.setups.size());
+    const size_t binChunks = (count + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
+    m.bins.resize(binChunks);
+    tbb::parallel_for(size_t(0), binChunks, [&](size_t c) {
+      auto& b = m.bins[c];
+      b.resize(tiles);
+      for (auto& v : b)
+        v.clear();
+      const uint32_t first = static_cast<uint32_t>(c * kTrianglesPerChunk);
+      binTriangles(m.setups.data(), first, std::min(count, first + kTrianglesPerChunk), grid, b);
+    });
+    stats.ms.bin = msSince(t0);
+
+    // rasterise -> depth -> shade, tile by tile
+    t0 = Clock::now();
+    std::vector<uint64_t> written(tiles, 0);
+    tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
+      const int tx = static_cast<int>(tile % grid.tilesX),
+                ty = static_cast<int>(tile / grid.tilesX);
+      const TileRect rect{tx * grid.tileSize, ty * grid.tileSize,
+                          std::min(fb.width(), (tx + 1) * grid.tileSize),
+                          std::min(fb.height(), (ty + 1) * grid.tileSize)};
+      ShadeInputs in{};
+      for (size_t c = 0; c < binChunks; ++c)
+        for (uint32_t i : m.bins[c][tile]) {
+          const TriangleSetup& t = m.setups[i];
+          const DrawCall& d = draws[t.draw];
+          const uint32_t* idx = &d.indices[3 * size_t(t.triangle)];
+          in.state = &d.state;
+          in.hasNormals = !d.normals.empty();
+          for (int k = 0; k < 3; ++k) {
+            in.colors[k] = d.colors.empty() ? d.state.color : d.colors[idx[k]];
+            if (in.hasNormals)
+              in.normals[k] = d.normals[idx[k]];
+            if (!d.uvs.empty())
+              in.uvs[k] = d.uvs[idx[k]];
+          }
+          const float l = glm::length(d.state.lightDirection);
+          in.light = l > 0.0f ? d.state.lightDirection / l : glm::vec3(0.0f);
+          in.primitiveId = d.primitiveBase + t.triangle;
+          written[tile] += m.kernel(t, in, rect, fb);
+        }
+    });
+    for (uint64_t w : written)
+      stats.pixelsShaded += w;
+    stats.ms.rasterize = msSince(t0);
+  });
+  return stats;
+}
+
+} // namespace raster

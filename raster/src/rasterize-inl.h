@@ -1,0 +1,123 @@
+// rasterise: one triangle inside one tile, hierarchically. Per 8 x 8 block, each edge is
+// classified with 64-bit integers at the block's corners: outside (skip the block),
+// inside (no test needed) or crossing. Only crossing edges are evaluated per pixel, in
+// 32-bit lanes: F = F0 + A dx + B dy with |F0|, |A dx|, |B dy| < 2^28 (raster.md), so
+// nothing overflows and coverage is exact. Then the early depth test, and only then
+// the attribute work of shade-inl.h. Compiled once per SIMD target (see kernels.cpp).
+#if defined(RASTER_RASTERIZE_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef RASTER_RASTERIZE_INL_H_
+#undef RASTER_RASTERIZE_INL_H_
+#else
+#define RASTER_RASTERIZE_INL_H_
+#endif
+
+#include <algorithm>
+
+#include <hwy/highway.h>
+
+#include "depth-inl.h"
+#include "shade-inl.h"
+#include "stages.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace raster::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs& in,
+                                      const TileRect& rect, Framebuffer& fb) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  using V = hn::Vec<decltype(d)>;
+  using VI = hn::Vec<decltype(di)>;
+  const int N = static_cast<int>(hn::Lanes(d));
+
+  const int x0 = std::max(t.minX, rect.x0), x1 = std::min(t.maxX + 1, rect.x1);
+  const int y0 = std::max(t.minY, rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
+  if (x0 >= x1 || y0 >= y1)
+    return 0;
+  const DrawState& s = *in.state;
+  const bool writeDepth = s.depthTest && s.depthWrite;
+  const VI prim = hn::Set(di, static_cast<int32_t>(in.primitiveId));
+  const VI iota = hn::Iota(di, 0);
+  uint64_t written = 0;
+
+  for (int by = y0 & ~(kBlockSize - 1); by < y1; by += kBlockSize)
+    for (int bx = x0 & ~(kBlockSize - 1); bx < x1; bx += kBlockSize) {
+      // Classify the edges at the block's pixel centres (dx, dy in 0..7).
+      int32_t F0[3], A[3], B[3];
+      int crossing = 0;
+      bool outside = false;
+      for (int e = 0; e < 3 && !outside; ++e) {
+        const int64_t f = int64_t(t.A[e]) * bx + int64_t(t.B[e]) * by + t.K[e];
+        const int64_t a7 = 7 * int64_t(t.A[e]), b7 = 7 * int64_t(t.B[e]);
+        const int64_t fmax = f + std::max<int64_t>(a7, 0) + std::max<int64_t>(b7, 0);
+        const int64_t fmin = f + std::min<int64_t>(a7, 0) + std::min<int64_t>(b7, 0);
+        if (fmax < 0)
+          outside = true;
+        else if (fmin < 0) {
+          F0[crossing] = static_cast<int32_t>(f);
+          A[crossing] = t.A[e];
+          B[crossing] = t.B[e];
+          ++crossing;
+        }
+      }
+      if (outside)
+        continue;
+      // The part of the block inside the bounding box and the tile.
+      const int lx0 = std::max(x0 - bx, 0), lx1 = std::min(x1 - bx, kBlockSize);
+      const int ly0 = std::max(y0 - by, 0), ly1 = std::min(y1 - by, kBlockSize);
+      const bool wholeBlock = lx0 == 0 && ly0 == 0 && lx1 == kBlockSize && ly1 == kBlockSize;
+      const size_t offset = fb.blockOffset(bx / kBlockSize, by / kBlockSize);
+      float* depth = fb.depthData() + offset;
+      uint32_t* color = fb.colorData() + offset;
+      uint32_t* primOut = fb.primData() + offset;
+      // Pixel centres relative to the triangle's reference point, exactly.
+      const int rx = bx - t.minX, ry = by - t.minY;
+
+      for (int p = 0; p < kBlockPixels; p += N) {
+        const VI lane = hn::Add(iota, hn::Set(di, p));
+        const VI dx = hn::And(lane, hn::Set(di, kBlockSize - 1));
+        const VI dy = hn::ShiftRight<3>(lane);
+        auto mask = hn::FirstN(di, static_cast<size_t>(N));
+        if (!wholeBlock)
+          mask = hn::And(hn::And(hn::Gt(dx, hn::Set(di, lx0 - 1)), hn::Gt(hn::Set(di, lx1), dx)),
+                         hn::And(hn::Gt(dy, hn::Set(di, ly0 - 1)), hn::Gt(hn::Set(di, ly1), dy)));
+        for (int e = 0; e < crossing; ++e) {
+          const VI f = hn::Add(hn::Add(hn::Set(di, F0[e]), hn::Mul(hn::Set(di, A[e]), dx)),
+                               hn::Mul(hn::Set(di, B[e]), dy));
+          mask = hn::And(mask, hn::Gt(f, hn::Set(di, -1))); // F >= 0
+        }
+        if (hn::AllFalse(di, mask))
+          continue;
+        const V half = hn::Set(d, 0.5f);
+        const V x = hn::Add(hn::ConvertTo(d, hn::Add(dx, hn::Set(di, rx))), half);
+        const V y = hn::Add(hn::ConvertTo(d, hn::Add(dy, hn::Set(di, ry))), half);
+        auto fmask = hn::RebindMask(d, mask);
+        const V z = depthAt(d, t.depth, x, y);
+        if (s.depthTest) { // early depth test, before any attribute work
+          const V stored = hn::LoadU(d, depth + p);
+          fmask = hn::And(fmask, depthPasses(d, s.depthFunc, z, stored));
+          if (hn::AllFalse(d, fmask))
+            continue;
+          if (writeDepth)
+            hn::StoreU(hn::IfThenElse(fmask, z, stored), d, depth + p);
+        }
+        const auto umask = hn::RebindMask(du, fmask);
+        const auto oldPrim = hn::LoadU(du, primOut + p);
+        hn::StoreU(hn::IfThenElse(umask, hn::BitCast(du, prim), oldPrim), du, primOut + p);
+        if (s.colorWrite) {
+          const auto rgba = shadePixels(d, t, in, x, y);
+          const auto old = hn::LoadU(du, color + p);
+          hn::StoreU(hn::IfThenElse(umask, rgba, old), du, color + p);
+        }
+        written += hn::CountTrue(d, fmask);
+      }
+    }
+  return written;
+}
+
+} // namespace raster::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif

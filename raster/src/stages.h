@@ -1,0 +1,131 @@
+// Internal: the data that flows between the pipeline stages, and the stage functions.
+// One file per stage: vertex.cpp, clip.cpp, setup.cpp, bin.cpp, rasterize-inl.h,
+// depth-inl.h, shade-inl.h (the last three compiled per SIMD target by kernels.cpp),
+// resolve.cpp; pipeline.cpp runs them.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <raster/draw.h>
+#include <raster/framebuffer.h>
+#include <raster/isa.h>
+
+namespace raster::detail {
+
+// Clip-space planes every triangle is clipped against, then the user planes.
+enum ClipPlaneBit : uint32_t {
+  kGuardLeft = 1u << 0,   // x >= -g w
+  kGuardRight = 1u << 1,  // x <= g w
+  kGuardBottom = 1u << 2, // y >= -g w
+  kGuardTop = 1u << 3,    // y <= g w
+  kNear = 1u << 4,        // z >= -w
+  kFar = 1u << 5,         // z <= w
+  kPositiveW = 1u << 6,   // w >= kMinW
+  kFirstUserPlane = 7,    // user plane i is bit kFirstUserPlane + i
+};
+inline constexpr int kFixedPlanes = 7;
+inline constexpr int kAllPlanes = kFixedPlanes + kMaxClipPlanes;
+// Smallest clip w kept: vertices nearer the eye plane than this are clipped away, so
+// that the perspective divide never meets 0, a denormal or a negative w.
+inline constexpr float kMinW = 1.0f / (1 << 30);
+// Guard band, in pixels beyond each edge of the target. Window coordinates then stay
+// within +-(kMaxTargetSize + kGuardPixels) < 2^15 pixels = 2^23 sub-pixels (raster.md).
+inline constexpr int kGuardPixels = 8192;
+inline constexpr int kSubPixelBits = 8;
+inline constexpr int kSubPixels = 1 << kSubPixelBits;
+
+// vertex: per draw, clip-space positions, user-plane distances and outcodes.
+struct TransformedVertices {
+  std::vector<glm::vec4> clip;
+  std::vector<float> planeDistances; // kMaxClipPlanes per vertex (enabled planes only meaningful)
+  std::vector<uint32_t> outcodes;    // bit set: outside that plane
+};
+
+// Guard-band factors: |x| <= guardX * w keeps window x within the guard band.
+struct Viewport {
+  int width = 0, height = 0;
+  float guardX = 1.0f, guardY = 1.0f;
+};
+Viewport makeViewport(int width, int height);
+
+// Transforms vertices [first, last) of the draw; out is sized for all of them.
+void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
+                       TransformedVertices& out);
+
+// clip: triangles ready for setup. bary[k] are the barycentric coordinates of vertex k
+// with respect to the submitted triangle (its provenance), so attributes stay exact.
+struct RasterTriangle {
+  glm::vec4 clip[3];
+  glm::vec3 bary[3];
+  uint32_t draw = 0;
+  uint32_t triangle = 0; // index of the submitted triangle in its draw
+};
+
+struct ClipCounts {
+  uint64_t clipped = 0; // triangles that needed real clipping
+};
+
+// Appends the triangles [first, last) of the draw, clipped, to out.
+void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVertices& v,
+                   const Viewport& vp, uint32_t first, uint32_t last,
+                   std::vector<RasterTriangle>& out, ClipCounts& counts);
+
+// setup: fixed-point edge functions and interpolation planes.
+//
+// Edge e covers pixel (i, j) iff F_e(i, j) = A[e] i + B[e] j + K[e] >= 0; the top-left
+// rule is folded into K. Planes are p[0] * (x - refX) + p[1] * (y - refY) + p[2] at the
+// pixel centre (x, y) = (i + 0.5, j + 0.5).
+struct TriangleSetup {
+  int32_t A[3], B[3];
+  int64_t K[3];
+  int32_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
+  float refX, refY;
+  float depth[3];        // window depth
+  float invW[3];         // 1 / w
+  float baryOverW[2][3]; // b1 / w, b2 / w (source barycentrics)
+  uint32_t draw;
+  uint32_t triangle;
+};
+
+struct SetupCounts {
+  uint64_t culled = 0; // back faces and zero-area triangles
+};
+
+// Sets up the triangles; culled ones are left out. Appends to out.
+void setupTriangles(const RasterTriangle* tris, size_t count, std::span<const DrawCall> draws,
+                    const Viewport& vp, std::vector<TriangleSetup>& out, SetupCounts& counts);
+
+// bin: the tiles each triangle may cover, in submission order.
+struct TileGrid {
+  int tileSize = 64;
+  int tilesX = 0, tilesY = 0;
+};
+// bins[t] receives, in order, the indices (into tris) of the triangles that overlap tile t.
+void binTriangles(const TriangleSetup* tris, uint32_t first, uint32_t last, const TileGrid& grid,
+                  std::vector<std::vector<uint32_t>>& bins);
+
+// rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
+struct ShadeInputs {
+  const DrawState* state;
+  glm::vec4 colors[3];  // per vertex (the draw colour where the draw has none)
+  glm::vec3 normals[3]; // per vertex, when hasNormals
+  glm::vec2 uvs[3];
+  bool hasNormals;
+  glm::vec3 light; // normalised
+  uint32_t primitiveId;
+};
+
+struct TileRect {
+  int x0, y0, x1, y1; // pixels [x0, x1) x [y0, y1), x0 and y0 multiples of 8
+};
+
+// Draws one triangle into the part of fb inside rect. Returns fragments written.
+using RasterizeTriangleFn = uint64_t (*)(const TriangleSetup& tri, const ShadeInputs& in,
+                                         const TileRect& rect, Framebuffer& fb);
+RasterizeTriangleFn rasterizeKernel(Isa isa);
+
+} // namespace raster::detail

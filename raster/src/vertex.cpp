@@ -1,0 +1,51 @@
+// vertex: object space -> clip space, user-plane distances and outcodes, per vertex.
+#include <cmath>
+
+#include "stages.h"
+
+namespace raster::detail {
+
+Viewport makeViewport(int width, int height) {
+  Viewport vp;
+  vp.width = width;
+  vp.height = height;
+  // Window x = (x/w + 1) width / 2 stays in [-kGuardPixels, width + kGuardPixels]
+  // when |x| <= (1 + 2 kGuardPixels / width) w.
+  vp.guardX = 1.0f + 2.0f * kGuardPixels / static_cast<float>(width);
+  vp.guardY = 1.0f + 2.0f * kGuardPixels / static_cast<float>(height);
+  return vp;
+}
+
+void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
+                       TransformedVertices& out) {
+  const glm::mat4 m(draw.clipFromObject);
+  // User planes in object space: dot(plane, eyeFromObject p) = dot(plane * eyeFromObject, p).
+  glm::vec4 planes[kMaxClipPlanes];
+  for (int i = 0; i < kMaxClipPlanes; ++i)
+    planes[i] = glm::vec4(draw.clipPlanes[i] * draw.eyeFromObject);
+
+  for (size_t v = first; v < last; ++v) {
+    const glm::vec3 p = draw.positions[v];
+    const glm::vec4 c = m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3];
+    out.clip[v] = c;
+    uint32_t code = 0;
+    code |= (c.x < -vp.guardX * c.w) ? kGuardLeft : 0u;
+    code |= (c.x > vp.guardX * c.w) ? kGuardRight : 0u;
+    code |= (c.y < -vp.guardY * c.w) ? kGuardBottom : 0u;
+    code |= (c.y > vp.guardY * c.w) ? kGuardTop : 0u;
+    code |= (c.z < -c.w) ? kNear : 0u;
+    code |= (c.z > c.w) ? kFar : 0u;
+    code |= !(c.w >= kMinW) ? kPositiveW : 0u; // also catches a NaN w
+    for (int i = 0; i < kMaxClipPlanes; ++i) {
+      if (!(draw.clipPlaneMask & (1u << i)))
+        continue;
+      const glm::vec4& pl = planes[i];
+      const float d = pl.x * p.x + pl.y * p.y + pl.z * p.z + pl.w;
+      out.planeDistances[v * kMaxClipPlanes + i] = d;
+      code |= !(d >= 0.0f) ? (1u << (kFirstUserPlane + i)) : 0u;
+    }
+    out.outcodes[v] = code;
+  }
+}
+
+} // namespace raster::detail
