@@ -15,9 +15,11 @@ option(RTB_BUILD_TESTS "Build the Catch2 test suite" ON)
 # -ffp-contract=off: no silent fused multiply-add, so that results do not
 # depend on the compiler's choice of instructions (see docs/conventions.md).
 add_library(rtb_options INTERFACE)
-target_compile_options(rtb_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                                             -Wconversion -Wno-sign-conversion
-                                             -ffp-contract=off)
+target_compile_options(rtb_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+# Implicit narrowing is an error in the libraries and tools; test data mixes int, float
+# and double freely, so targets with the property RTB_TEST_CODE skip -Wconversion.
+target_compile_options(rtb_options INTERFACE
+  $<$<NOT:$<BOOL:$<TARGET_PROPERTY:RTB_TEST_CODE>>>:-Wconversion -Wno-sign-conversion>)
 if(RTB_WERROR)
   target_compile_options(rtb_options INTERFACE -Werror)
 endif()

@@ -10,12 +10,17 @@ add_executable(rtb_tests
   projection/projector_test.cpp
   projection/keystone_test.cpp
   projection/site_test.cpp
+  raster/fill_test.cpp
+  raster/clip_test.cpp
+  raster/interpolation_test.cpp
+  raster/isa_test.cpp
   tools/explain_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtb_tests PRIVATE projection rtb_commands rtb_options Catch2::Catch2
+target_link_libraries(rtb_tests PRIVATE projection raster rtb_commands rtb_options Catch2::Catch2
                                         nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(rtb_tests PRIVATE
   RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(rtb_tests PROPERTIES RTB_TEST_CODE ON)
 add_dependencies(rtb_tests rtb)
 catch_discover_tests(rtb_tests)

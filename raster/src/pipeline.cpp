@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -66,6 +66,8 @@ void concatenate(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
 } // namespace
 
 struct Rasterizer::Impl {
+  // More threads than cores is allowed (for the determinism tests): lift TBB's limit.
+  std::unique_ptr<tbb::global_control> parallelism;
   tbb::task_arena arena;
   detail::RasterizeTriangleFn kernel;
   std::vector<detail::TransformedVertices> vertices;
@@ -75,7 +77,11 @@ struct Rasterizer::Impl {
   std::vector<detail::TriangleSetup> setups;
   std::vector<std::vector<std::vector<uint32_t>>> bins; // [chunk][tile]
 
-  Impl(int threads, detail::RasterizeTriangleFn k) : arena(threads), kernel(k) {}
+  Impl(int threads, detail::RasterizeTriangleFn k) : arena(threads), kernel(k) {
+    if (threads > tbb::info::default_concurrency())
+      parallelism = std::make_unique<tbb::global_control>(
+          tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+  }
 };
 
 Rasterizer::Rasterizer(RasterOptions options) : options_(options) {

@@ -1,0 +1,130 @@
+// Determinism: every SIMD target, thread count and tile size gives the scalar path's
+// output bit for bit (TESTING.md, test 11 and "Determinism").
+#include <bit>
+#include <cstring>
+
+#include <catch2/catch.hpp>
+
+#include "raster/raster_test_util.h"
+
+using namespace rtest;
+
+namespace {
+
+void requireIdentical(const Framebuffer& a, const Framebuffer& b) {
+  size_t diff = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      diff += a.color(x, y) != b.color(x, y) || a.primitive(x, y) != b.primitive(x, y) ||
+              std::bit_cast<uint32_t>(a.depth(x, y)) != std::bit_cast<uint32_t>(b.depth(x, y));
+  REQUIRE(diff == 0);
+}
+
+} // namespace
+
+TEST_CASE("bounding boxes at every offset and size around block and tile edges match scalar",
+          "[raster][isa]") {
+  const int W = 160, H = 144;
+  const glm::dmat4 m = clipFromWindow(W, H);
+  Mesh mesh;
+  int n = 0;
+  // Rectangles (two triangles) and single triangles at every x offset modulo 8 and
+  // sizes 0, 1, 7, 8, 9 (block) and 63, 64, 65 (tile), spread over the target.
+  for (int size : {0, 1, 7, 8, 9, 63, 64, 65})
+    for (int off = 0; off < 8; ++off) {
+      const float x0 = static_cast<float>((n * 37) % (W - 70) + off);
+      const float y0 = static_cast<float>((n * 53) % (H - 70) + (off * 3) % 8);
+      const float s = static_cast<float>(size);
+      mesh.triangle({x0, y0, 0.1f}, {x0 + s, y0, 0.2f}, {x0 + s, y0 + s, 0.3f});
+      mesh.triangle({x0, y0, 0.1f}, {x0 + s, y0 + s, 0.3f}, {x0, y0 + s, 0.2f});
+      mesh.triangle({x0 + 0.3f, y0 + 0.6f, 0.0f}, {x0 + s + 0.6f, y0 + 0.2f, 0.5f},
+                    {x0 + 0.5f * s, y0 + s + 0.7f, -0.2f});
+      ++n;
+    }
+  mesh.colors.resize(mesh.positions.size());
+  for (size_t i = 0; i < mesh.colors.size(); ++i)
+    mesh.colors[i] = glm::vec4((i % 5) / 4.0f, (i % 3) / 2.0f, (i % 7) / 6.0f, 1.0f);
+  DrawState s;
+  s.shading = Shading::Gouraud;
+  s.depthFunc = DepthFunc::LessEqual;
+  const Render ref = render(W, H, {mesh.draw(m, s)}, {.isa = Isa::Scalar, .threads = 1});
+  REQUIRE(ref.stats.pixelsShaded > 0);
+  for (Isa isa : supportedIsas()) {
+    INFO(toString(isa));
+    const Render r = render(W, H, {mesh.draw(m, s)}, {.isa = isa, .threads = 1});
+    requireIdentical(ref.fb, r.fb);
+  }
+}
+
+TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile sizes",
+          "[raster][isa]") {
+  const int W = 200, H = 152;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> p(-1.2f, 1.2f), unit(0.0f, 1.0f);
+  // Triangles in a perspective frustum, some crossing the near plane.
+  Mesh mesh;
+  for (int i = 0; i < 3000; ++i) {
+    const glm::vec3 c(p(rng), p(rng), -1.0f - 4.0f * unit(rng));
+    const float r = i % 50 == 0 ? 3.0f : 0.15f;
+    mesh.triangle(c + r * glm::vec3(p(rng), p(rng), p(rng)),
+                  c + r * glm::vec3(p(rng), p(rng), p(rng)),
+                  c + r * glm::vec3(p(rng), p(rng), p(rng)));
+  }
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    mesh.colors.push_back({unit(rng), unit(rng), unit(rng), 1.0f});
+    mesh.normals.push_back(glm::normalize(glm::vec3(p(rng), p(rng), 1.0f)));
+    mesh.uvs.push_back({2.0f * p(rng), 2.0f * p(rng)});
+  }
+  glm::dmat4 P(0.0); // glFrustum(-0.5, 0.5, -0.4, 0.4, 0.5, 6)
+  const double n = 0.5, f = 6.0;
+  P[0][0] = 2 * n / 1.0;
+  P[1][1] = 2 * n / 0.8;
+  P[2][2] = -(f + n) / (f - n);
+  P[2][3] = -1;
+  P[3][2] = -2 * f * n / (f - n);
+  std::vector<uint32_t> texels(64 * 32);
+  for (uint32_t& t : texels)
+    t = static_cast<uint32_t>(rng()) | 0xFF000000u;
+  const Texture tex = Texture::fromRgba8(64, 32, texels, true);
+
+  std::vector<DrawCall> draws;
+  const Shading shadings[] = {Shading::Flat, Shading::Gouraud, Shading::Lambert, Shading::Textured};
+  const size_t perDraw = mesh.indices.size() / 4 / 3 * 3;
+  for (int k = 0; k < 4; ++k) {
+    DrawCall d = mesh.draw(P);
+    d.indices = std::span(mesh.indices).subspan(k * perDraw, perDraw);
+    d.state.depthTest = true;
+    d.state.shading = shadings[k];
+    d.state.texture = &tex;
+    d.state.lightDirection = glm::vec3(0.3f, 0.5f, 0.8f);
+    d.state.cullBackFaces = k == 2;
+    d.clipPlanes[0] = glm::dvec4(1.0, 0.2, 0.0, 0.3);
+    d.clipPlaneMask = k % 2 ? 1u : 0u;
+    d.primitiveBase = static_cast<uint32_t>(k * perDraw / 3);
+    draws.push_back(d);
+  }
+  const Render ref = render(W, H, draws, {.isa = Isa::Scalar, .threads = 1, .tileSize = 64});
+  REQUIRE(ref.stats.pixelsShaded > static_cast<uint64_t>(W * H));
+  REQUIRE(ref.stats.clipped > 0);
+  for (Isa isa : supportedIsas())
+    for (int threads : {1, 2, 3})
+      for (int tile : {8, 64, 128}) {
+        INFO(toString(isa) << ", " << threads << " threads, tile " << tile);
+        const Render r = render(W, H, draws, {.isa = isa, .threads = threads, .tileSize = tile});
+        requireIdentical(ref.fb, r.fb);
+        REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
+      }
+}
+
+TEST_CASE("an ISA the CPU lacks, and bad options, are refused", "[raster][isa]") {
+  REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = -1}), std::invalid_argument);
+  REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = 1, .tileSize = 12}),
+                    std::invalid_argument);
+  REQUIRE(parseIsa("best") == bestIsa());
+  REQUIRE(parseIsa("avx2") == Isa::Avx2);
+  REQUIRE_FALSE(parseIsa("neon"));
+  REQUIRE_THROWS_AS(Framebuffer(kMaxTargetSize + 1, 16), std::invalid_argument);
+  for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512})
+    if (!isaSupported(isa))
+      REQUIRE_THROWS_AS(Rasterizer({.isa = isa}), std::invalid_argument);
+}
