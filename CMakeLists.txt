@@ -37,6 +37,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(projection)
 add_subdirectory(raster)
+add_subdirectory(scene)
 add_subdirectory(tools)
 
 if(RTB_BUILD_TESTS)

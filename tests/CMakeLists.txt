@@ -14,10 +14,12 @@ add_executable(rtb_tests
   raster/clip_test.cpp
   raster/interpolation_test.cpp
   raster/isa_test.cpp
-  tools/explain_test.cpp)
+  tools/explain_test.cpp
+  tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtb_tests PRIVATE projection raster rtb_commands rtb_options Catch2::Catch2
-                                        nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(rtb_tests PRIVATE projection raster scene rtb_commands rtb_options
+                                        Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
+                                        PkgConfig::OpenImageIO)
 target_compile_definitions(rtb_tests PRIVATE
   RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

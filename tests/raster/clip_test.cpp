@@ -213,8 +213,10 @@ TEST_CASE("a clip plane keeps the modelview it was specified under", "[raster][c
   glm::dmat4 shift(1.0);
   shift[3][0] = 10.0;
   const glm::dvec4 eyePlane = specifyClipPlane(glm::dvec4(1, 0, 0, -20), shift);
-  // Drawn under another modelview (a shift of 5 pixels up); eye space = window space.
+  // Drawn under another modelview (a shift of 4 pixels right and 5 up); eye space =
+  // window space. Evaluated in the draw's object space instead, the cut would be at 34.
   glm::dmat4 up(1.0);
+  up[3][0] = 4.0;
   up[3][1] = 5.0;
   DrawCall d = quad.draw(clipFromWindow(W, H) * up);
   d.eyeFromObject = up;

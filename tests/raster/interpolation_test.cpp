@@ -266,19 +266,30 @@ TEST_CASE("texturing: nearest, bilinear, wrap, clamp and mip levels", "[raster][
     }
   }
 
-  SECTION("minified by 4: mip level 2, bilinear") {
+  SECTION("minified: the nearest mip level, bilinear inside it") {
     Texture tex = randomTexture(128, 128, true, 3);
     s.texture = &tex;
-    const Mesh q = texturedQuad(8, 8, 40, 40, 0, 0, 1, 1); // 128 texels on 32 pixels
-    const Render r = render(W, H, {q.draw(m, s)});
-    double worst = 0;
-    for (int y = 9; y < 39; ++y)
-      for (int x = 9; x < 39; ++x) {
-        const double u = (x + 0.5 - 8) / 32.0, v = (y + 0.5 - 8) / 32.0;
-        for (int c = 0; c < 4; ++c)
-          worst = std::max(worst, std::abs(channel(r.fb.color(x, y), c) -
-                                           bilinearReference(tex.levels[2], tex.wrap, u, v, c)));
-      }
-    REQUIRE(worst <= 1.0);
+    // 128 texels over 32, 51.2 and 78.8 pixels: rho = 4, 2.5 and 1.62, so levels
+    // log2(rho) rounded: 2, 1 and 1; over 98.5 pixels rho = 1.3: level 0.
+    const struct {
+      float pixels;
+      int level;
+    } cases[] = {{32.0f, 2}, {51.2f, 1}, {78.8f, 1}, {98.5f, 0}};
+    for (const auto& c : cases) {
+      INFO(c.pixels << " pixels");
+      const int WW = 128;
+      const Mesh q = texturedQuad(8, 8, 8 + c.pixels, 8 + c.pixels, 0, 0, 1, 1);
+      const Render r = render(WW, WW, {q.draw(clipFromWindow(WW, WW), s)});
+      double worst = 0;
+      for (int y = 9; y < 7 + c.pixels; ++y)
+        for (int x = 9; x < 7 + c.pixels; ++x) {
+          const double u = (x + 0.5 - 8) / c.pixels, v = (y + 0.5 - 8) / c.pixels;
+          for (int ch = 0; ch < 4; ++ch)
+            worst = std::max(worst,
+                             std::abs(channel(r.fb.color(x, y), ch) -
+                                      bilinearReference(tex.levels[c.level], tex.wrap, u, v, ch)));
+        }
+      REQUIRE(worst <= 1.0);
+    }
   }
 }

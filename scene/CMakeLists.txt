@@ -1,0 +1,15 @@
+# scene: meshes (OpenMesh), images (OpenImageIO), and (to come) the layered phantom,
+# peeling, turntable, level of detail, texture re-projection and interaction.
+find_package(OpenMesh REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake package config for it refers to files
+# of other packages (the command-line tools, OpenCV's headers).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+
+add_library(scene
+  src/mesh.cpp
+  src/image_io.cpp)
+target_include_directories(scene PUBLIC include)
+target_link_libraries(scene
+  PUBLIC projection raster glm::glm
+  PRIVATE rtb_options OpenMeshCore PkgConfig::OpenImageIO)

@@ -1,0 +1,42 @@
+// Triangle meshes: loading (OBJ, OFF, PLY, STL through OpenMesh), a generated sphere,
+// and the rule that places a mesh on the projection window.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <projection/viewing.h>
+
+namespace scene {
+
+struct Mesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals; // one per position, unit length
+  std::vector<uint32_t> indices;  // three per triangle, counter-clockwise seen from outside
+  size_t triangles() const { return indices.size() / 3; }
+};
+
+// Largest absolute coordinate accepted in a mesh file.
+inline constexpr float kMaxCoordinate = 1e6f;
+
+// Reads a mesh. Faces with more than three vertices are triangulated as fans.
+// Vertex normals are computed (area-weighted face normals) when the file has none.
+// Throws projection::InputError naming the file for a file that cannot be read, an
+// unknown format, no faces, or non-finite or huge coordinates; no partial mesh.
+Mesh loadMesh(const std::string& path);
+
+// The unit sphere as a subdivided icosahedron: 20 * 4^subdivisions triangles.
+Mesh icosphere(int subdivisions);
+
+// The placement rule for a mesh on a site's window: its object axes x, y, z go along the
+// window's h, u and n; it is scaled uniformly so its footprint (x, y extent) fills 90 % of
+// the window; its footprint is centred on the window centre; and it lies just under the
+// window plane, its highest point 0.5 % of the window height below it, so that the
+// paper's near plane (near = d, the window itself) keeps all of it: it is seen through
+// the table top. Returns worldFromObject.
+glm::dmat4 placeOnWindow(const Mesh& mesh, const projection::Viewing& window);
+
+} // namespace scene

@@ -1,0 +1,115 @@
+// rtb render, run as a user runs it: the default frame, the report, and bad input.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <projection/site.h>
+#include <raster/isa.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    static int n = 0;
+    dir = fs::temp_directory_path() /
+          ("rtb_render_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+};
+
+Run rtb(const std::string& args, const fs::path& scratch) {
+  const std::string cmd = std::string("\"") + RTB_EXECUTABLE + "\" " + args + " >\"" +
+                          (scratch / "stdout").string() + "\" 2>\"" +
+                          (scratch / "stderr").string() + "\"";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(scratch / "stdout");
+  r.err = slurp(scratch / "stderr");
+  fs::remove(scratch / "stdout");
+  fs::remove(scratch / "stderr");
+  return r;
+}
+
+} // namespace
+
+TEST_CASE("rtb render writes the default frame and its report", "[tools][render]") {
+  Scratch s;
+  const fs::path out = s.dir / "frame";
+  const Run r = rtb("render --out \"" + out.string() + "\" --threads 2", s.dir);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  for (const char* f : {"color.png", "depth.exr", "prim.exr", "frame.json"})
+    REQUIRE(fs::exists(out / f));
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
+  REQUIRE(j.at("site") == "sites/gustavianum.toml");
+  REQUIRE(j.at("size") == nlohmann::json::array({1024, 768})); // the projector's resolution
+  REQUIRE(j.at("isa") == std::string(raster::toString(raster::bestIsa())));
+  REQUIRE(j.at("threads") == 2);
+  REQUIRE(j.at("keystone_mode") == "exact");
+  REQUIRE(j.at("meshes").at(0).at("clip_from_object").size() == 4);
+  REQUIRE(j.at("triangles").at("submitted").get<int>() == 20482);
+  REQUIRE(j.at("triangles").at("after_culling").get<int>() > 0);
+  for (const char* stage : {"vertex", "clip", "setup", "bin", "rasterize_depth_shade", "resolve"})
+    REQUIRE(j.at("ms").at(stage).is_number());
+  // The images: the mesh is in view, and the prim ids are exact uint32.
+  auto in = OIIO::ImageInput::open((out / "prim.exr").string());
+  REQUIRE(in);
+  REQUIRE(in->spec().width == 1024);
+  REQUIRE(in->spec().format == OIIO::TypeDesc::UINT32);
+  std::vector<uint32_t> prim(1024 * 768);
+  REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT32, prim.data()));
+  size_t meshPixels = 0;
+  for (uint32_t p : prim)
+    meshPixels += p < 20480u;
+  REQUIRE(meshPixels > 50000);
+}
+
+TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools][render]") {
+  Scratch s;
+  std::ofstream(s.dir / "bad.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n";
+  std::ofstream(s.dir / "bad.toml") << "[window]\ncentre = [0, 0, 0]\n";
+  const std::string out = "--out \"" + (s.dir / "out").string() + "\"";
+  std::vector<std::string> cases = {
+      "render --mesh \"" + (s.dir / "missing.obj").string() + "\" " + out,
+      "render --mesh \"" + (s.dir / "bad.off").string() + "\" " + out,
+      "render --site \"" + (s.dir / "bad.toml").string() + "\" " + out,
+      "render --size 9000x100 " + out,
+      "render --size 100 " + out,
+      "render --isa neon " + out,
+  };
+  for (raster::Isa isa : {raster::Isa::Avx512, raster::Isa::Avx2})
+    if (!raster::isaSupported(isa))
+      cases.push_back("render --isa " + std::string(raster::toString(isa)) + " " + out);
+  for (const std::string& args : cases) {
+    INFO(args);
+    const Run r = rtb(args, s.dir);
+    INFO(r.err);
+    REQUIRE(r.exitCode == 2);
+    REQUIRE(r.out.empty());
+    REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    REQUIRE_FALSE(fs::exists(s.dir / "out"));
+  }
+}

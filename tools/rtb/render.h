@@ -1,0 +1,28 @@
+// rtb render: one frame of a mesh in a site, written as images and a report.
+#pragma once
+
+#include <string>
+
+#include <raster/isa.h>
+
+namespace rtb {
+
+struct RenderRequest {
+  std::string site; // empty: the built-in default site
+  std::string mesh; // empty: the built-in default mesh (a subdivided sphere)
+  std::string outDir = "out";
+  int width = 0, height = 0; // 0: the projector's resolution, else 1024 x 768
+  raster::Isa isa = raster::bestIsa();
+  int threads = 0;
+};
+
+struct RenderResult {
+  std::string outDir;
+  std::string summary; // one line for the terminal
+};
+
+// Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.
+// Throws projection::InputError for bad input (then nothing is written).
+RenderResult runRender(const RenderRequest& request);
+
+} // namespace rtb
