@@ -39,6 +39,7 @@ add_subdirectory(projection)
 add_subdirectory(raster)
 add_subdirectory(scene)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 if(RTB_BUILD_TESTS)
   enable_testing()

@@ -62,15 +62,10 @@ PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double
   return r;
 }
 
-bool finite(const glm::vec4& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
-}
-
 } // namespace
 
-void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVertices& v,
-                   const Viewport& vp, uint32_t first, uint32_t last,
-                   std::vector<RasterTriangle>& out, ClipCounts& counts) {
+void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
+                   uint32_t first, uint32_t last, ClipOutput& out) {
   static const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
   for (uint32_t t = first; t < last; ++t) {
@@ -78,20 +73,13 @@ void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVe
     const uint32_t c0 = v.outcodes[idx[0]], c1 = v.outcodes[idx[1]], c2 = v.outcodes[idx[2]];
     if (c0 & c1 & c2)
       continue; // all three outside one plane
-    if (!finite(v.clip[idx[0]]) || !finite(v.clip[idx[1]]) || !finite(v.clip[idx[2]]))
+    if ((c0 | c1 | c2) & kNotFinite)
       continue; // nothing sensible to draw
     if ((c0 | c1 | c2) == 0) {
-      RasterTriangle r;
-      for (int k = 0; k < 3; ++k) {
-        r.clip[k] = v.clip[idx[k]];
-        r.bary[k] = kCorner[k];
-      }
-      r.draw = drawIndex;
-      r.triangle = t;
-      out.push_back(r);
+      out.refs.push_back({t, kUnclipped});
       continue;
     }
-    ++counts.clipped;
+    ++out.needClipping;
     PolyVertex* in = bufA;
     PolyVertex* next = bufB;
     int n = 3;
@@ -118,16 +106,18 @@ void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVe
       std::swap(in, next);
       n = m;
     }
+    WindowVertex wv[3 + kAllPlanes];
+    for (int k = 0; k < n; ++k)
+      wv[k] = toWindow(glm::vec4(in[k].clip), vp);
     for (int k = 1; k + 1 < n; ++k) { // fan
-      RasterTriangle r;
-      const PolyVertex* pv[3] = {&in[0], &in[k], &in[k + 1]};
+      ClippedTriangle r;
+      const int pv[3] = {0, k, k + 1};
       for (int j = 0; j < 3; ++j) {
-        r.clip[j] = glm::vec4(pv[j]->clip);
-        r.bary[j] = glm::vec3(pv[j]->bary);
+        r.v[j] = wv[pv[j]];
+        r.bary[j] = glm::vec3(in[pv[j]].bary);
       }
-      r.draw = drawIndex;
-      r.triangle = t;
-      out.push_back(r);
+      out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
+      out.clipped.push_back(r);
     }
   }
 }

@@ -52,17 +52,6 @@ void validate(const DrawCall& d, size_t index) {
   }
 }
 
-template <class T>
-void concatenate(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
-  size_t total = 0;
-  for (const auto& p : parts)
-    total += p.size();
-  out.clear();
-  out.reserve(total);
-  for (const auto& p : parts)
-    out.insert(out.end(), p.begin(), p.end());
-}
-
 } // namespace
 
 struct Rasterizer::Impl {
@@ -71,11 +60,11 @@ struct Rasterizer::Impl {
   tbb::task_arena arena;
   detail::RasterizeTriangleFn kernel;
   std::vector<detail::TransformedVertices> vertices;
-  std::vector<std::vector<detail::RasterTriangle>> rasterParts;
-  std::vector<detail::RasterTriangle> raster;
+  // Per chunk of submitted triangles, in order: the clipper's output, its setups, and
+  // bins[chunk][tile], indices into setupParts[chunk].
+  std::vector<detail::ClipOutput> rasterParts;
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
-  std::vector<detail::TriangleSetup> setups;
-  std::vector<std::vector<std::vector<uint32_t>>> bins; // [chunk][tile]
+  std::vector<std::vector<std::vector<uint32_t>>> bins;
 
   Impl(int threads, detail::RasterizeTriangleFn k) : arena(threads), kernel(k) {
     if (threads > tbb::info::default_concurrency())
@@ -122,6 +111,7 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
       tv.clip.resize(n);
       tv.outcodes.resize(n);
       tv.planeDistances.assign(n * kMaxClipPlanes, 0.0f);
+      tv.window.resize(n);
       tbb::parallel_for(size_t(0), (n + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](size_t c) {
         transformVertices(d, vp, c * kVerticesPerChunk, std::min(n, (c + 1) * kVerticesPerChunk),
                           tv);
@@ -142,54 +132,51 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
         chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
     }
     m.rasterParts.resize(chunks.size());
-    std::vector<ClipCounts> clipCounts(chunks.size());
     tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-      m.rasterParts[c].clear();
+      ClipOutput& out = m.rasterParts[c];
+      out.clear();
       const Chunk& ch = chunks[c];
-      clipTriangles(draws[ch.draw], ch.draw, m.vertices[ch.draw], vp, ch.first, ch.last,
-                    m.rasterParts[c], clipCounts[c]);
+      out.draw = ch.draw;
+      clipTriangles(draws[ch.draw], m.vertices[ch.draw], vp, ch.first, ch.last, out);
     });
-    concatenate(m.rasterParts, m.raster);
-    for (const ClipCounts& c : clipCounts)
-      stats.clipped += c.clipped;
-    stats.afterClip = m.raster.size();
+    for (const ClipOutput& part : m.rasterParts) {
+      stats.clipped += part.needClipping;
+      stats.afterClip += part.refs.size();
+    }
     stats.ms.clip = msSince(t0);
 
-    // setup
+    // setup: chunk by chunk of the clipper's output, no copies in between
     t0 = Clock::now();
-    const size_t setupChunks = (m.raster.size() + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-    m.setupParts.resize(setupChunks);
-    std::vector<SetupCounts> setupCounts(setupChunks);
-    tbb::parallel_for(size_t(0), setupChunks, [&](size_t c) {
+    const size_t nChunks = chunks.size();
+    m.setupParts.resize(nChunks);
+    std::vector<SetupCounts> setupCounts(nChunks);
+    tbb::parallel_for(size_t(0), nChunks, [&](size_t c) {
       m.setupParts[c].clear();
-      const size_t first = c * kTrianglesPerChunk;
-      const size_t count = std::min<size_t>(kTrianglesPerChunk, m.raster.size() - first);
-      setupTriangles(m.raster.data() + first, count, draws, vp, m.setupParts[c], setupCounts[c]);
+      const ClipOutput& part = m.rasterParts[c];
+      setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, m.setupParts[c],
+                     setupCounts[c]);
     });
-    concatenate(m.setupParts, m.setups);
     uint64_t culled = 0;
     for (const SetupCounts& c : setupCounts)
       culled += c.culled;
     stats.afterCull = stats.afterClip - culled;
     stats.ms.setup = msSince(t0);
 
-    // bin
+    // bin: bins[chunk][tile] lists indices into setupParts[chunk]
     t0 = Clock::now();
     TileGrid grid;
     grid.tileSize = options_.tileSize;
     grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
     grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
     const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
-    const uint32_t count = static_cast<uint32_t>(m.setups.size());
-    const size_t binChunks = (count + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-    m.bins.resize(binChunks);
-    tbb::parallel_for(size_t(0), binChunks, [&](size_t c) {
+    m.bins.resize(nChunks);
+    tbb::parallel_for(size_t(0), nChunks, [&](size_t c) {
       auto& b = m.bins[c];
       b.resize(tiles);
       for (auto& v : b)
         v.clear();
-      const uint32_t first = static_cast<uint32_t>(c * kTrianglesPerChunk);
-      binTriangles(m.setups.data(), first, std::min(count, first + kTrianglesPerChunk), grid, b);
+      binTriangles(m.setupParts[c].data(), 0, static_cast<uint32_t>(m.setupParts[c].size()), grid,
+                   b);
     });
     stats.ms.bin = msSince(t0);
 
@@ -203,9 +190,9 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
                           std::min(fb.width(), (tx + 1) * grid.tileSize),
                           std::min(fb.height(), (ty + 1) * grid.tileSize)};
       ShadeInputs in{};
-      for (size_t c = 0; c < binChunks; ++c)
+      for (size_t c = 0; c < nChunks; ++c)
         for (uint32_t i : m.bins[c][tile]) {
-          const TriangleSetup& t = m.setups[i];
+          const TriangleSetup& t = m.setupParts[c][i];
           const DrawCall& d = draws[t.draw];
           const uint32_t* idx = &d.indices[3 * size_t(t.triangle)];
           in.state = &d.state;

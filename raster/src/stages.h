@@ -26,6 +26,7 @@ enum ClipPlaneBit : uint32_t {
   kFar = 1u << 5,         // z <= w
   kPositiveW = 1u << 6,   // w >= kMinW
   kFirstUserPlane = 7,    // user plane i is bit kFirstUserPlane + i
+  kNotFinite = 1u << 31,  // a coordinate is NaN or infinite: the triangle is dropped
 };
 inline constexpr int kFixedPlanes = 7;
 inline constexpr int kAllPlanes = kFixedPlanes + kMaxClipPlanes;
@@ -38,11 +39,22 @@ inline constexpr int kGuardPixels = 8192;
 inline constexpr int kSubPixelBits = 8;
 inline constexpr int kSubPixels = 1 << kSubPixelBits;
 
-// vertex: per draw, clip-space positions, user-plane distances and outcodes.
+// A vertex after the perspective divide and the viewport transform: window position
+// snapped to the sub-pixel grid, window depth and 1/w. Computed once per vertex for
+// the vertices no plane clips, and for each vertex the clipper makes.
+struct WindowVertex {
+  int64_t X, Y; // sub-pixels
+  double z;     // window depth
+  double invW;  // 1 / w
+};
+
+// vertex: per draw, clip-space positions, user-plane distances, outcodes, and the
+// window vertices of those inside every plane.
 struct TransformedVertices {
   std::vector<glm::vec4> clip;
   std::vector<float> planeDistances; // kMaxClipPlanes per vertex (enabled planes only meaningful)
   std::vector<uint32_t> outcodes;    // bit set: outside that plane
+  std::vector<WindowVertex> window;  // valid where outcodes == 0
 };
 
 // Guard-band factors: |x| <= guardX * w keeps window x within the guard band.
@@ -56,23 +68,37 @@ Viewport makeViewport(int width, int height);
 void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
                        TransformedVertices& out);
 
-// clip: triangles ready for setup. bary[k] are the barycentric coordinates of vertex k
-// with respect to the submitted triangle (its provenance), so attributes stay exact.
-struct RasterTriangle {
-  glm::vec4 clip[3];
+// The perspective divide, viewport transform and snap of one clip-space vertex.
+WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp);
+
+// clip: triangles ready for setup, in submission order. A triangle inside every plane
+// is passed on by reference (clipped = kUnclipped); a clipped one becomes a fan of
+// ClippedTriangles, whose bary[k] are the barycentric coordinates of vertex k in the
+// submitted triangle (its provenance), so attributes stay exact.
+inline constexpr uint32_t kUnclipped = 0xFFFFFFFFu;
+struct TriangleRef {
+  uint32_t triangle; // index of the submitted triangle in its draw
+  uint32_t clipped;  // index into ClipOutput::clipped, or kUnclipped
+};
+struct ClippedTriangle {
+  WindowVertex v[3];
   glm::vec3 bary[3];
+};
+struct ClipOutput {
   uint32_t draw = 0;
-  uint32_t triangle = 0; // index of the submitted triangle in its draw
+  std::vector<TriangleRef> refs;
+  std::vector<ClippedTriangle> clipped;
+  uint64_t needClipping = 0; // submitted triangles that needed real clipping
+  void clear() {
+    refs.clear();
+    clipped.clear();
+    needClipping = 0;
+  }
 };
 
-struct ClipCounts {
-  uint64_t clipped = 0; // triangles that needed real clipping
-};
-
-// Appends the triangles [first, last) of the draw, clipped, to out.
-void clipTriangles(const DrawCall& draw, uint32_t drawIndex, const TransformedVertices& v,
-                   const Viewport& vp, uint32_t first, uint32_t last,
-                   std::vector<RasterTriangle>& out, ClipCounts& counts);
+// Clips the triangles [first, last) of the draw into out.
+void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
+                   uint32_t first, uint32_t last, ClipOutput& out);
 
 // setup: fixed-point edge functions and interpolation planes.
 //
@@ -95,8 +121,8 @@ struct SetupCounts {
   uint64_t culled = 0; // back faces and zero-area triangles
 };
 
-// Sets up the triangles; culled ones are left out. Appends to out.
-void setupTriangles(const RasterTriangle* tris, size_t count, std::span<const DrawCall> draws,
+// Sets up the clipper's triangles; culled ones are left out. Appends to out.
+void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
                     const Viewport& vp, std::vector<TriangleSetup>& out, SetupCounts& counts);
 
 // bin: the tiles each triangle may cover, in submission order.

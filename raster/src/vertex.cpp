@@ -1,4 +1,5 @@
 // vertex: object space -> clip space, user-plane distances and outcodes, per vertex.
+#include <algorithm>
 #include <cmath>
 
 #include "stages.h"
@@ -14,6 +15,19 @@ Viewport makeViewport(int width, int height) {
   vp.guardX = 1.0f + 2.0f * kGuardPixels / static_cast<float>(width);
   vp.guardY = 1.0f + 2.0f * kGuardPixels / static_cast<float>(height);
   return vp;
+}
+
+WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp) {
+  constexpr int64_t kLimit = int64_t(1) << 23; // |sub-pixel coordinate| bound (raster.md)
+  const glm::dvec4 c(clip);
+  WindowVertex v;
+  v.invW = 1.0 / c.w;
+  const double wx = (c.x * v.invW + 1.0) * (0.5 * vp.width);
+  const double wy = (c.y * v.invW + 1.0) * (0.5 * vp.height);
+  v.z = (c.z * v.invW + 1.0) * 0.5;
+  v.X = std::clamp(static_cast<int64_t>(std::nearbyint(wx * kSubPixels)), -kLimit, kLimit);
+  v.Y = std::clamp(static_cast<int64_t>(std::nearbyint(wy * kSubPixels)), -kLimit, kLimit);
+  return v;
 }
 
 void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
@@ -44,7 +58,11 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
       out.planeDistances[v * kMaxClipPlanes + i] = d;
       code |= !(d >= 0.0f) ? (1u << (kFirstUserPlane + i)) : 0u;
     }
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
+      code |= kNotFinite;
     out.outcodes[v] = code;
+    if (code == 0)
+      out.window[v] = toWindow(c, vp);
   }
 }
 

@@ -20,10 +20,10 @@ inline constexpr int kMaxClipPlanes = 8;
 enum class DepthFunc { Never, Less, Equal, LessEqual, Greater, NotEqual, GreaterEqual, Always };
 
 enum class Shading {
-  Flat,    // the draw's colour
-  Gouraud, // per-vertex colours, interpolated perspective-correctly
-  Lambert, // the draw's colour (or vertex colours if given) * (ambient + (1 - ambient) max(0, n .
-           // l)), n the interpolated, normalised vertex normal
+  Flat,     // the draw's colour
+  Gouraud,  // per-vertex colours, interpolated perspective-correctly
+  Lambert,  // the draw's colour (or vertex colours if given) * (ambient + (1 - ambient) max(0, n .
+            // l)), n the interpolated, normalised vertex normal
   Textured, // texture * the draw's colour, times the Lambert term when normals are given
 };
 
