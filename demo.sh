@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The main job on the built-in default: install what is missing, build, and
-# print the projection worksheet of the default site (sites/gustavianum.toml).
+# The main job on the built-in default: install what is missing, build, print the
+# projection worksheet of the default site (sites/gustavianum.toml) and render the
+# default frame (a mesh seen through the table top, keystone exact) into out/.
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target rtb
-build/release/tools/rtb explain "$@"
+build/release/tools/rtb explain
+build/release/tools/rtb render --out out
+echo "demo: the frame is out/color.png (depth.exr, prim.exr, frame.json beside it)"

@@ -14,6 +14,7 @@ add_executable(rtb_tests
   raster/clip_test.cpp
   raster/interpolation_test.cpp
   raster/isa_test.cpp
+  scene/mesh_test.cpp
   tools/explain_test.cpp
   tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

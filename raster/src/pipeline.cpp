@@ -110,8 +110,10 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
       const size_t n = d.positions.size();
       tv.clip.resize(n);
       tv.outcodes.resize(n);
-      tv.planeDistances.assign(n * kMaxClipPlanes, 0.0f);
-      tv.window.resize(n);
+      // Distances only where the draw has user planes (else the vector stays empty).
+      tv.planeDistances.assign(d.clipPlaneMask ? n * kMaxClipPlanes : 0, 0.0f);
+      tv.windowXY.resize(n);
+      tv.windowZW.resize(n);
       tbb::parallel_for(size_t(0), (n + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](size_t c) {
         transformVertices(d, vp, c * kVerticesPerChunk, std::min(n, (c + 1) * kVerticesPerChunk),
                           tv);

@@ -33,10 +33,13 @@ struct PlaneFitter {
 const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 
 // Sets up one triangle; false when it is culled (counted) or covers no pixel centre.
-bool setupOne(const WindowVertex* const v[3], const glm::vec3 bary[3], bool cullBackFaces,
+// xy: the snapped positions; zw(k) gives vertex k's window depth and 1/w, read only
+// for triangles that survive culling.
+template <class DepthAndW>
+bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], bool cullBackFaces,
               const Viewport& vp, TriangleSetup& s, SetupCounts& counts) {
   int order[3] = {0, 1, 2};
-  const int64_t X[3] = {v[0]->X, v[1]->X, v[2]->X}, Y[3] = {v[0]->Y, v[1]->Y, v[2]->Y};
+  const int64_t X[3] = {xy[0].x, xy[1].x, xy[2].x}, Y[3] = {xy[0].y, xy[1].y, xy[2].y};
   const int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   if (area2 == 0) {
     ++counts.culled;
@@ -74,13 +77,14 @@ bool setupOne(const WindowVertex* const v[3], const glm::vec3 bary[3], bool cull
   }
   double px[3], py[3], vz[3], vw[3], vb1[3], vb2[3];
   for (int k = 0; k < 3; ++k) {
-    const WindowVertex& w = *v[order[k]];
-    px[k] = static_cast<double>(w.X) / kSubPixels; // planes through the snapped vertices
-    py[k] = static_cast<double>(w.Y) / kSubPixels;
-    vz[k] = w.z;
-    vw[k] = w.invW;
-    vb1[k] = static_cast<double>(bary[order[k]].y) * w.invW;
-    vb2[k] = static_cast<double>(bary[order[k]].z) * w.invW;
+    const int o = order[k];
+    const glm::dvec2 w = zw(o);
+    px[k] = static_cast<double>(X[o]) / kSubPixels; // planes through the snapped vertices
+    py[k] = static_cast<double>(Y[o]) / kSubPixels;
+    vz[k] = w.x;
+    vw[k] = w.y;
+    vb1[k] = static_cast<double>(bary[o].y) * w.y;
+    vb2[k] = static_cast<double>(bary[o].z) * w.y;
   }
   s.refX = static_cast<float>(s.minX);
   s.refY = static_cast<float>(s.minY);
@@ -102,12 +106,15 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
     bool kept;
     if (r.clipped == kUnclipped) {
       const uint32_t* idx = &draw.indices[3 * size_t(r.triangle)];
-      const WindowVertex* wv[3] = {&v.window[idx[0]], &v.window[idx[1]], &v.window[idx[2]]};
-      kept = setupOne(wv, kCorner, cull, vp, s, counts);
+      const glm::i32vec2 xy[3] = {v.windowXY[idx[0]], v.windowXY[idx[1]], v.windowXY[idx[2]]};
+      kept = setupOne(
+          xy, [&](int k) { return v.windowZW[idx[k]]; }, kCorner, cull, vp, s, counts);
     } else {
       const ClippedTriangle& c = in.clipped[r.clipped];
-      const WindowVertex* wv[3] = {&c.v[0], &c.v[1], &c.v[2]};
-      kept = setupOne(wv, c.bary, cull, vp, s, counts);
+      const glm::i32vec2 xy[3] = {c.v[0].XY, c.v[1].XY, c.v[2].XY};
+      kept = setupOne(
+          xy, [&](int k) { return glm::dvec2(c.v[k].z, c.v[k].invW); }, c.bary, cull, vp, s,
+          counts);
     }
     if (!kept)
       continue;

@@ -43,18 +43,20 @@ inline constexpr int kSubPixels = 1 << kSubPixelBits;
 // snapped to the sub-pixel grid, window depth and 1/w. Computed once per vertex for
 // the vertices no plane clips, and for each vertex the clipper makes.
 struct WindowVertex {
-  int64_t X, Y; // sub-pixels
-  double z;     // window depth
-  double invW;  // 1 / w
+  glm::i32vec2 XY; // sub-pixels, |X|, |Y| <= 2^23
+  double z;        // window depth
+  double invW;     // 1 / w
 };
 
 // vertex: per draw, clip-space positions, user-plane distances, outcodes, and the
 // window vertices of those inside every plane.
 struct TransformedVertices {
   std::vector<glm::vec4> clip;
-  std::vector<float> planeDistances; // kMaxClipPlanes per vertex (enabled planes only meaningful)
+  std::vector<float> planeDistances; // kMaxClipPlanes per vertex; empty without user planes
   std::vector<uint32_t> outcodes;    // bit set: outside that plane
-  std::vector<WindowVertex> window;  // valid where outcodes == 0
+  // Valid where outcodes == 0. Kept apart: culling reads only the positions.
+  std::vector<glm::i32vec2> windowXY;
+  std::vector<glm::dvec2> windowZW; // window depth, 1 / w
 };
 
 // Guard-band factors: |x| <= guardX * w keeps window x within the guard band.

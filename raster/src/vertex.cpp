@@ -25,8 +25,10 @@ WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp) {
   const double wx = (c.x * v.invW + 1.0) * (0.5 * vp.width);
   const double wy = (c.y * v.invW + 1.0) * (0.5 * vp.height);
   v.z = (c.z * v.invW + 1.0) * 0.5;
-  v.X = std::clamp(static_cast<int64_t>(std::nearbyint(wx * kSubPixels)), -kLimit, kLimit);
-  v.Y = std::clamp(static_cast<int64_t>(std::nearbyint(wy * kSubPixels)), -kLimit, kLimit);
+  v.XY.x = static_cast<int32_t>(
+      std::clamp(static_cast<int64_t>(std::nearbyint(wx * kSubPixels)), -kLimit, kLimit));
+  v.XY.y = static_cast<int32_t>(
+      std::clamp(static_cast<int64_t>(std::nearbyint(wy * kSubPixels)), -kLimit, kLimit));
   return v;
 }
 
@@ -50,7 +52,7 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
     code |= (c.z < -c.w) ? kNear : 0u;
     code |= (c.z > c.w) ? kFar : 0u;
     code |= !(c.w >= kMinW) ? kPositiveW : 0u; // also catches a NaN w
-    for (int i = 0; i < kMaxClipPlanes; ++i) {
+    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
       if (!(draw.clipPlaneMask & (1u << i)))
         continue;
       const glm::vec4& pl = planes[i];
@@ -61,8 +63,11 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
     if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
       code |= kNotFinite;
     out.outcodes[v] = code;
-    if (code == 0)
-      out.window[v] = toWindow(c, vp);
+    if (code == 0) {
+      const WindowVertex w = toWindow(c, vp);
+      out.windowXY[v] = w.XY;
+      out.windowZW[v] = glm::dvec2(w.z, w.invW);
+    }
   }
 }
 

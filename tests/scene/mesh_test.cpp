@@ -1,0 +1,111 @@
+// scene/mesh: the basic loader (OBJ, OFF, PLY, STL through OpenMesh), the generated
+// sphere and the placement rule.
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include <projection/errors.h>
+#include <projection/site.h>
+#include <scene/mesh.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    static int n = 0;
+    dir = fs::temp_directory_path() /
+          ("rtb_mesh_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+};
+
+// A tetrahedron, outward counter-clockwise faces, in each text format.
+const char* kObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+const char* kOff = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+const char* kPly = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+                   "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+std::string stlFacet(const char* a, const char* b, const char* c) {
+  return std::string("facet normal 0 0 0\nouter loop\nvertex ") + a + "\nvertex " + b +
+         "\nvertex " + c + "\nendloop\nendfacet\n";
+}
+
+} // namespace
+
+TEST_CASE("meshes load from OBJ, OFF, PLY and STL", "[scene][mesh]") {
+  Scratch s;
+  const std::string stl =
+      "solid t\n" + stlFacet("0 0 0", "0 1 0", "1 0 0") + stlFacet("0 0 0", "1 0 0", "0 0 1") +
+      stlFacet("0 0 0", "0 0 1", "0 1 0") + stlFacet("1 0 0", "0 1 0", "0 0 1") + "endsolid t\n";
+  for (const std::string& path : {s.write("t.obj", kObj), s.write("t.off", kOff),
+                                  s.write("t.ply", kPly), s.write("t.stl", stl)}) {
+    INFO(path);
+    const scene::Mesh m = scene::loadMesh(path);
+    REQUIRE(m.triangles() == 4);
+    REQUIRE(m.normals.size() == m.positions.size());
+    // Outward normals: every vertex normal points away from the centroid.
+    const glm::vec3 centre(0.25f);
+    for (size_t i = 0; i < m.positions.size(); ++i)
+      REQUIRE(glm::dot(m.normals[i], m.positions[i] - centre) > 0.0f);
+  }
+  // A quad face is triangulated as a fan.
+  const scene::Mesh quad =
+      scene::loadMesh(s.write("q.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  REQUIRE(quad.triangles() == 2);
+}
+
+TEST_CASE("bad mesh files are one input error naming the file", "[scene][mesh]") {
+  Scratch s;
+  const std::vector<std::string> bad = {
+      (s.dir / "missing.obj").string(),
+      s.write("t.xyz", kObj),
+      s.write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+      s.write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"),
+      s.write("huge.obj", "v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n"),
+      s.write("empty.off", ""),
+  };
+  for (const std::string& path : bad) {
+    INFO(path);
+    try {
+      scene::loadMesh(path);
+      FAIL("accepted");
+    } catch (const projection::InputError& e) {
+      REQUIRE(e.file() == path);
+      REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("the icosphere and the placement rule", "[scene][mesh]") {
+  const scene::Mesh sphere = scene::icosphere(3);
+  REQUIRE(sphere.triangles() == 20u * 64u);
+  for (const glm::vec3& p : sphere.positions)
+    REQUIRE(std::abs(glm::length(p) - 1.0f) < 1e-6f);
+  const projection::SiteProjection sp = projection::projectSite(projection::defaultSite());
+  const glm::dmat4 m = scene::placeOnWindow(sphere, sp.viewing);
+  double top = -1e9;
+  glm::dvec2 lo(1e9), hi(-1e9);
+  for (const glm::vec3& p : sphere.positions) {
+    const glm::dvec3 w = glm::dvec3(m * glm::dvec4(glm::dvec3(p), 1.0)) - sp.viewing.C;
+    top = std::max(top, glm::dot(w, sp.viewing.n));
+    const glm::dvec2 q(glm::dot(w, sp.viewing.h), glm::dot(w, sp.viewing.u));
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  // Just under the window plane, centred, filling 90 % of the narrower extent.
+  REQUIRE(top < 0.0);
+  REQUIRE(top > -0.01 * sp.viewing.height);
+  REQUIRE(std::abs(lo.x + hi.x) < 1e-3);
+  REQUIRE(std::abs(lo.y + hi.y) < 1e-3);
+  REQUIRE(std::abs((hi.x - lo.x) - 0.9 * sp.viewing.width) < 1e-3);
+}
