@@ -17,18 +17,28 @@ Viewport makeViewport(int width, int height) {
   return vp;
 }
 
+namespace {
+
+// Rounds to the nearest integer, ties to even, as std::nearbyint does in the default
+// rounding mode, without a library call on baseline x86-64: adding 1.5 * 2^52 pushes
+// the fraction out of the mantissa. Exact for |v| <= 2^23, which the clamp ensures.
+int32_t snap(double v) {
+  constexpr double kLimit = 8388608.0; // 2^23 sub-pixels: the guard band's bound (raster.md)
+  constexpr double kShift = 6755399441055744.0; // 1.5 * 2^52
+  const double c = std::clamp(v, -kLimit, kLimit);
+  return static_cast<int32_t>((c + kShift) - kShift);
+}
+
+} // namespace
+
 WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp) {
-  constexpr int64_t kLimit = int64_t(1) << 23; // |sub-pixel coordinate| bound (raster.md)
   const glm::dvec4 c(clip);
   WindowVertex v;
   v.invW = 1.0 / c.w;
   const double wx = (c.x * v.invW + 1.0) * (0.5 * vp.width);
   const double wy = (c.y * v.invW + 1.0) * (0.5 * vp.height);
   v.z = (c.z * v.invW + 1.0) * 0.5;
-  v.XY.x = static_cast<int32_t>(
-      std::clamp(static_cast<int64_t>(std::nearbyint(wx * kSubPixels)), -kLimit, kLimit));
-  v.XY.y = static_cast<int32_t>(
-      std::clamp(static_cast<int64_t>(std::nearbyint(wy * kSubPixels)), -kLimit, kLimit));
+  v.XY = glm::i32vec2(snap(wx * kSubPixels), snap(wy * kSubPixels));
   return v;
 }
 
