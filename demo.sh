@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: install what is missing, build, print the
 # projection worksheet of the default site (sites/gustavianum.toml) and render the
-# default frame (a mesh seen through the table top, keystone exact) into out/.
+# default frame (the phantom seen through the table top, its linen half peeled,
+# keystone exact) into out/.
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh

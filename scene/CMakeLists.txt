@@ -8,6 +8,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 
 add_library(scene
   src/mesh.cpp
+  src/phantom.cpp
   src/image_io.cpp)
 target_include_directories(scene PUBLIC include)
 target_link_libraries(scene

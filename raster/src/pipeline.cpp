@@ -62,7 +62,7 @@ struct Rasterizer::Impl {
   std::vector<detail::TransformedVertices> vertices;
   // Per chunk of submitted triangles, in order: the clipper's output, its setups, and
   // bins[chunk][tile], indices into setupParts[chunk].
-  std::vector<detail::ClipOutput> rasterParts;
+  std::vector<detail::ClipOutput> clipParts;
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
   std::vector<std::vector<std::vector<uint32_t>>> bins;
 
@@ -133,15 +133,15 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
       for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
         chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
     }
-    m.rasterParts.resize(chunks.size());
+    m.clipParts.resize(chunks.size());
     tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-      ClipOutput& out = m.rasterParts[c];
+      ClipOutput& out = m.clipParts[c];
       out.clear();
       const Chunk& ch = chunks[c];
       out.draw = ch.draw;
       clipTriangles(draws[ch.draw], m.vertices[ch.draw], vp, ch.first, ch.last, out);
     });
-    for (const ClipOutput& part : m.rasterParts) {
+    for (const ClipOutput& part : m.clipParts) {
       stats.clipped += part.needClipping;
       stats.afterClip += part.refs.size();
     }
@@ -154,7 +154,7 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     std::vector<SetupCounts> setupCounts(nChunks);
     tbb::parallel_for(size_t(0), nChunks, [&](size_t c) {
       m.setupParts[c].clear();
-      const ClipOutput& part = m.rasterParts[c];
+      const ClipOutput& part = m.clipParts[c];
       setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, m.setupParts[c],
                      setupCounts[c]);
     });

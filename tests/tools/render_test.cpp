@@ -70,7 +70,12 @@ TEST_CASE("rtb render writes the default frame and its report", "[tools][render]
   REQUIRE(j.at("threads") == 2);
   REQUIRE(j.at("keystone_mode") == "exact");
   REQUIRE(j.at("meshes").at(0).at("clip_from_object").size() == 4);
-  REQUIRE(j.at("triangles").at("submitted").get<int>() == 20482);
+  // The window (2 triangles), then the phantom's 11 objects.
+  REQUIRE(j.at("meshes").size() == 12);
+  REQUIRE(j.at("meshes").at(11).at("name") == "linen");
+  REQUIRE(j.at("clip_planes").size() == 1); // the linen's peel plane
+  const int submitted = j.at("triangles").at("submitted").get<int>();
+  REQUIRE(std::abs(submitted - 2 - 124355) < 124355 / 100);
   REQUIRE(j.at("triangles").at("after_culling").get<int>() > 0);
   for (const char* stage : {"vertex", "clip", "setup", "bin", "rasterize_depth_shade", "resolve"})
     REQUIRE(j.at("ms").at(stage).is_number());
@@ -81,10 +86,10 @@ TEST_CASE("rtb render writes the default frame and its report", "[tools][render]
   REQUIRE(in->spec().format == OIIO::TypeDesc::UINT32);
   std::vector<uint32_t> prim(1024 * 768);
   REQUIRE(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT32, prim.data()));
-  size_t meshPixels = 0;
+  size_t phantomPixels = 0;
   for (uint32_t p : prim)
-    meshPixels += p < 20480u;
-  REQUIRE(meshPixels > 50000);
+    phantomPixels += p >= 2u && p != 0xFFFFFFFFu;
+  REQUIRE(phantomPixels > 50000);
 }
 
 TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools][render]") {

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--site", render.site,
                         "Site file (TOML); default: the built-in sites/gustavianum.toml");
   renderCmd->add_option("--mesh", render.mesh,
-                        "Mesh file (OBJ, OFF, PLY, STL); default: a subdivided sphere");
+                        "Mesh file (OBJ, OFF, PLY, STL); default: the phantom, linen half peeled");
   renderCmd->add_option("--out", render.outDir, "Output directory (default: out)");
   renderCmd->add_option("--size", size,
                         "Image size WxH (default: the projector's resolution, else 1024x768)");

@@ -12,6 +12,7 @@
 #include <raster/resolve.h>
 #include <scene/image_io.h>
 #include <scene/mesh.h>
+#include <scene/phantom.h>
 
 namespace rtb {
 namespace {
@@ -54,51 +55,128 @@ private:
 
 } // namespace
 
+// One thing to draw: a mesh with its transform, material and clip planes.
+struct SceneDraw {
+  std::string name;
+  const scene::Mesh* mesh;
+  const std::vector<glm::vec2>* uvs = nullptr;
+  glm::dmat4 worldFromObject{1.0};
+  glm::vec4 color{1.0f};
+  raster::Shading shading = raster::Shading::Lambert;
+  bool depthWrite = true;
+  std::vector<glm::dvec4> eyePlanes; // in eye space (GL's glClipPlane semantics)
+};
+
 RenderResult runRender(const RenderRequest& req) {
   // Everything that can be wrong with the input is found before anything is written.
   const projection::Site site =
       req.site.empty() ? projection::defaultSite() : projection::loadSite(req.site);
   const projection::SiteProjection sp = projection::projectSite(site);
-  const scene::Mesh mesh = req.mesh.empty() ? scene::icosphere(5) : scene::loadMesh(req.mesh);
+  const projection::Viewing& v = sp.viewing;
+  scene::Mesh mesh;
+  scene::Phantom phantom;
+  const bool usePhantom = req.mesh.empty();
+  if (usePhantom)
+    phantom = scene::makePhantom();
+  else
+    mesh = scene::loadMesh(req.mesh);
   int width = req.width, height = req.height;
   if (width == 0) {
     width = sp.projector ? sp.projector->parameters().resolution.x : 1024;
     height = sp.projector ? sp.projector->parameters().resolution.y : 768;
   }
 
-  const glm::dmat4 worldFromObject = scene::placeOnWindow(mesh, sp.viewing);
-  const glm::dmat4 clipFromObject = sp.clipFromWorld * worldFromObject;
-  raster::DrawCall draw;
-  draw.positions = mesh.positions;
-  draw.normals = mesh.normals;
-  draw.indices = mesh.indices;
-  draw.clipFromObject = clipFromObject;
-  draw.eyeFromObject = sp.viewing.viewFromWorld * worldFromObject;
-  draw.state.shading = raster::Shading::Lambert;
-  draw.state.color = glm::vec4(0.87f, 0.80f, 0.68f, 1.0f); // bone
-  // A light above the table, towards the viewer's side; objects are not rotated, so
-  // the world direction is also the object-space one.
-  draw.state.lightDirection =
-      glm::vec3(glm::normalize(0.2 * sp.viewing.h - 0.4 * sp.viewing.u + sp.viewing.n));
-
   // The window itself (the table top), drawn first as a dark background that writes no
   // depth, so that the pre-warped outline of the window shows and everything seen
-  // through the window covers it.
-  const projection::Viewing& v = sp.viewing;
+  // through the window covers it; 1 mm under its plane.
   const glm::dvec3 below = -0.001 * v.n;
-  const std::vector<glm::vec3> windowQuad = {glm::vec3(v.C1 + below), glm::vec3(v.C2 + below),
-                                             glm::vec3(v.C2 + v.C3 - v.C1 + below),
-                                             glm::vec3(v.C3 + below)};
-  const std::vector<uint32_t> windowIndices = {0, 1, 2, 0, 2, 3};
-  raster::DrawCall table;
-  table.positions = windowQuad;
-  table.indices = windowIndices;
-  table.clipFromObject = sp.clipFromWorld;
-  table.eyeFromObject = sp.viewing.viewFromWorld;
-  table.state.color = glm::vec4(0.22f, 0.24f, 0.28f, 1.0f);
-  table.state.depthWrite = false;
-  table.primitiveBase = static_cast<uint32_t>(mesh.triangles());
-  const raster::DrawCall draws[2] = {table, draw};
+  scene::Mesh table;
+  table.positions = {glm::vec3(v.C1 + below), glm::vec3(v.C2 + below),
+                     glm::vec3(v.C2 + v.C3 - v.C1 + below), glm::vec3(v.C3 + below)};
+  table.indices = {0, 1, 2, 0, 2, 3};
+  std::vector<SceneDraw> items;
+  items.push_back({"window (the table top: background, no depth write)",
+                   &table,
+                   nullptr,
+                   glm::dmat4(1.0),
+                   glm::vec4(0.22f, 0.24f, 0.28f, 1.0f),
+                   raster::Shading::Flat,
+                   false,
+                   {}});
+
+  const std::vector<uint32_t> woven = scene::wovenTexture();
+  const raster::Texture linenTexture = raster::Texture::fromRgba8(256, 256, woven, true);
+  std::string meshName;
+  if (usePhantom) {
+    // The default scene: the phantom in the window, the linen peeled half way.
+    scene::PhantomPose pose;
+    pose.peel[static_cast<size_t>(scene::PhantomObject::Linen)] = 0.5;
+    meshName = "built-in: the phantom (124,355 triangles), linen peeled to 0.5";
+    const glm::dmat4 worldFromBody = scene::placePhantom(phantom, v, pose.turntableDeg);
+    const glm::dmat4 eyeFromBody = v.viewFromWorld * worldFromBody;
+    for (const scene::PhantomObjectInfo& info : scene::phantomObjects()) {
+      SceneDraw d{std::string(info.name), &phantom[info.object],    nullptr, worldFromBody,
+                  info.material.color,    raster::Shading::Lambert, true,    {}};
+      if (info.material.woven) {
+        d.uvs = &phantom.linenUvs;
+        d.shading = raster::Shading::Textured;
+      }
+      for (const glm::dvec4& plane : scene::peelPlanes(phantom, info.object, pose))
+        d.eyePlanes.push_back(raster::specifyClipPlane(plane, eyeFromBody));
+      items.push_back(std::move(d));
+    }
+  } else {
+    meshName = req.mesh;
+    items.push_back({meshName,
+                     &mesh,
+                     nullptr,
+                     scene::placeOnWindow(mesh, v),
+                     glm::vec4(0.87f, 0.80f, 0.68f, 1.0f),
+                     raster::Shading::Lambert,
+                     true,
+                     {}});
+  }
+
+  // A light above the table, towards the viewer's side, in world space.
+  const glm::dvec3 lightWorld = glm::normalize(0.2 * v.h - 0.4 * v.u + v.n);
+  std::vector<raster::DrawCall> draws;
+  ordered_json meshesJson = ordered_json::array();
+  ordered_json planesJson = ordered_json::array();
+  uint32_t base = 0;
+  for (const SceneDraw& it : items) {
+    raster::DrawCall d;
+    d.positions = it.mesh->positions;
+    d.normals = it.mesh->normals;
+    d.indices = it.mesh->indices;
+    if (it.uvs)
+      d.uvs = *it.uvs;
+    d.clipFromObject = sp.clipFromWorld * it.worldFromObject;
+    d.eyeFromObject = v.viewFromWorld * it.worldFromObject;
+    for (size_t k = 0; k < it.eyePlanes.size() && k < raster::kMaxClipPlanes; ++k) {
+      d.clipPlanes[k] = it.eyePlanes[k];
+      d.clipPlaneMask |= 1u << k;
+      planesJson.push_back(
+          {{"mesh", it.name},
+           {"eye_plane",
+            {it.eyePlanes[k].x, it.eyePlanes[k].y, it.eyePlanes[k].z, it.eyePlanes[k].w}}});
+    }
+    d.state.shading = it.shading;
+    d.state.color = it.color;
+    d.state.depthWrite = it.depthWrite;
+    d.state.texture = &linenTexture;
+    // Objects are only translated, rotated about n and uniformly scaled: the light's
+    // object-space direction is the inverse rotation of the world one.
+    d.state.lightDirection =
+        glm::vec3(glm::normalize(glm::transpose(glm::dmat3(it.worldFromObject)) * lightWorld));
+    d.primitiveBase = base;
+    const uint64_t n = it.mesh->triangles();
+    meshesJson.push_back({{"name", it.name},
+                          {"primitive_ids", {base, base + n - 1}},
+                          {"world_from_object", rows(it.worldFromObject)},
+                          {"clip_from_object", rows(d.clipFromObject)}});
+    base += static_cast<uint32_t>(n);
+    draws.push_back(d);
+  }
 
   raster::Framebuffer fb(width, height);
   fb.clear(raster::packRgba8(0, 0, 0, 255));
@@ -113,21 +191,13 @@ RenderResult runRender(const RenderRequest& req) {
 
   ordered_json j;
   j["site"] = site.file;
-  j["mesh"] = req.mesh.empty() ? "built-in: icosphere(5)" : req.mesh;
+  j["mesh"] = meshName;
   j["size"] = {width, height};
   j["isa"] = std::string(raster::toString(stats.isa));
   j["threads"] = stats.threads;
   j["keystone_mode"] = std::string(projection::toString(sp.keystone.mode));
-  j["meshes"] = ordered_json::array(
-      {{{"name", j["mesh"]},
-        {"primitive_ids", {0, mesh.triangles() - 1}},
-        {"world_from_object", rows(worldFromObject)},
-        {"clip_from_object", rows(clipFromObject)}},
-       {{"name", "window (the table top: background, 1 mm under the window plane, no depth write)"},
-        {"primitive_ids", {mesh.triangles(), mesh.triangles() + 1}},
-        {"world_from_object", rows(glm::dmat4(1.0))},
-        {"clip_from_object", rows(sp.clipFromWorld)}}});
-  j["clip_planes"] = ordered_json::array();
+  j["meshes"] = meshesJson;
+  j["clip_planes"] = planesJson;
   j["triangles"] = {{"submitted", stats.submitted},
                     {"after_clipping", stats.afterClip},
                     {"after_culling", stats.afterCull},
