@@ -9,8 +9,9 @@ add_library(projection
   src/projector.cpp
   src/keystone.cpp
   src/site.cpp
+  src/toml_fields.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)
 target_include_directories(projection PUBLIC include)
 target_link_libraries(projection
-  PUBLIC glm::glm
-  PRIVATE rtb_options fmt::fmt tomlplusplus::tomlplusplus)
+  PUBLIC glm::glm tomlplusplus::tomlplusplus
+  PRIVATE rtb_options fmt::fmt)

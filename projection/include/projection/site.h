@@ -24,6 +24,7 @@
 #include <projection/keystone.h>
 #include <projection/matrix.h>
 #include <projection/projector.h>
+#include <projection/toml_fields.h>
 #include <projection/viewing.h>
 
 namespace projection {
@@ -38,7 +39,7 @@ struct Site {
   KeystoneMode keystone = KeystoneMode::None;
   std::optional<ZRow> zRow;
   // Line of each field ("window.up") in the file, for error messages.
-  std::map<std::string, int, std::less<>> lines;
+  FieldLines lines;
 
   int lineOf(std::string_view field) const;
 };
