@@ -9,8 +9,10 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 add_library(scene
   src/mesh.cpp
   src/phantom.cpp
+  src/scene_file.cpp
+  src/instance.cpp
   src/image_io.cpp)
 target_include_directories(scene PUBLIC include)
 target_link_libraries(scene
   PUBLIC projection raster glm::glm
-  PRIVATE rtb_options OpenMeshCore PkgConfig::OpenImageIO)
+  PRIVATE rtb_options fmt::fmt OpenMeshCore PkgConfig::OpenImageIO)

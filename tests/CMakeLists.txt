@@ -16,6 +16,7 @@ add_executable(rtb_tests
   raster/isa_test.cpp
   scene/mesh_test.cpp
   scene/phantom_test.cpp
+  scene/scene_file_test.cpp
   tools/explain_test.cpp
   tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

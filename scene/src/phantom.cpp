@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include <raster/framebuffer.h>
+#include <scene/instance.h>
 #include <scene/phantom.h>
 
 namespace scene {
@@ -311,16 +312,7 @@ glm::dmat4 placePhantom(const Phantom& ph, const projection::Viewing& w, double 
   place[1] = glm::dvec4(w.u, 0.0);
   place[2] = glm::dvec4(w.n, 0.0);
   place[3] = glm::dvec4(target - (anchor.x * w.h + anchor.y * w.u + anchor.z * w.n), 1.0);
-  // Turntable: a rotation about n through the window centre.
-  const double a = glm::radians(turntableDeg);
-  const dvec3 h2 = std::cos(a) * w.h + std::sin(a) * w.u,
-              u2 = -std::sin(a) * w.h + std::cos(a) * w.u;
-  glm::dmat4 turn(1.0);
-  // turn = T(C) R T(-C), R maps h -> h2, u -> u2, n -> n.
-  const glm::dmat3 R = glm::dmat3(h2, u2, w.n) * glm::transpose(glm::dmat3(w.h, w.u, w.n));
-  turn = glm::dmat4(R);
-  turn[3] = glm::dvec4(w.C - R * w.C, 1.0);
-  return turn * place;
+  return turntable(w, turntableDeg) * place;
 }
 
 glm::dmat4 popupTransform(const Phantom& ph, PhantomObject object, double t) {

@@ -96,11 +96,17 @@ TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools]
   Scratch s;
   std::ofstream(s.dir / "bad.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n";
   std::ofstream(s.dir / "bad.toml") << "[window]\ncentre = [0, 0, 0]\n";
+  std::ofstream(s.dir / "bad_scene.toml") << "[[mesh]]\nphantom = \"skull\"\npeel = 2\n";
+  std::ofstream(s.dir / "missing_mesh.toml") << "[[mesh]]\nfile = \"nowhere.off\"\n";
   const std::string out = "--out \"" + (s.dir / "out").string() + "\"";
   std::vector<std::string> cases = {
       "render --mesh \"" + (s.dir / "missing.obj").string() + "\" " + out,
       "render --mesh \"" + (s.dir / "bad.off").string() + "\" " + out,
       "render --site \"" + (s.dir / "bad.toml").string() + "\" " + out,
+      "render --scene \"" + (s.dir / "bad_scene.toml").string() + "\" " + out,
+      "render --scene \"" + (s.dir / "missing_mesh.toml").string() + "\" " + out,
+      "render --scene \"" + (s.dir / "absent.toml").string() + "\" " + out,
+      "render --scene \"" + (s.dir / "bad_scene.toml").string() + "\" --mesh x.off " + out,
       "render --size 9000x100 " + out,
       "render --size 100 " + out,
       "render --isa neon " + out,
@@ -117,4 +123,19 @@ TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools]
     REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     REQUIRE_FALSE(fs::exists(s.dir / "out"));
   }
+}
+
+TEST_CASE("rtb render --scene draws a scene file", "[tools][render]") {
+  Scratch s;
+  const fs::path out = s.dir / "frame";
+  const Run r =
+      rtb("render --scene \"" + std::string(RTB_SOURCE_DIR) +
+              "/scenes/peeled_turned.toml\" --out \"" + out.string() + "\" --size 320x240",
+          s.dir);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
+  REQUIRE(j.at("size") == nlohmann::json::array({320, 240}));
+  // skin: its peel plane and the lateral plane; linen: the same two.
+  REQUIRE(j.at("clip_planes").size() == 4);
 }

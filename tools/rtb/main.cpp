@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
                         "Site file (TOML); default: the built-in sites/gustavianum.toml");
   renderCmd->add_option("--mesh", render.mesh,
                         "Mesh file (OBJ, OFF, PLY, STL); default: the phantom, linen half peeled");
+  renderCmd->add_option("--scene", render.scene, "Scene file (TOML; see docs/scene.md)");
   renderCmd->add_option("--out", render.outDir, "Output directory (default: out)");
   renderCmd->add_option("--size", size,
                         "Image size WxH (default: the projector's resolution, else 1024x768)");
@@ -95,6 +96,8 @@ int main(int argc, char** argv) {
 
   try {
     if (renderCmd->parsed()) {
+      if (!render.scene.empty() && !render.mesh.empty())
+        throw UsageError("--scene and --mesh: give one of them");
       render.isa = parseIsaOption(isa);
       if (!size.empty())
         parseSize(size, render.width, render.height);

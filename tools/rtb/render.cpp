@@ -11,8 +11,10 @@
 #include <raster/pipeline.h>
 #include <raster/resolve.h>
 #include <scene/image_io.h>
+#include <scene/instance.h>
 #include <scene/mesh.h>
 #include <scene/phantom.h>
+#include <scene/scene_file.h>
 
 namespace rtb {
 namespace {
@@ -55,31 +57,17 @@ private:
 
 } // namespace
 
-// One thing to draw: a mesh with its transform, material and clip planes.
-struct SceneDraw {
-  std::string name;
-  const scene::Mesh* mesh;
-  const std::vector<glm::vec2>* uvs = nullptr;
-  glm::dmat4 worldFromObject{1.0};
-  glm::vec4 color{1.0f};
-  raster::Shading shading = raster::Shading::Lambert;
-  bool depthWrite = true;
-  std::vector<glm::dvec4> eyePlanes; // in eye space (GL's glClipPlane semantics)
-};
-
 RenderResult runRender(const RenderRequest& req) {
   // Everything that can be wrong with the input is found before anything is written.
+  const scene::Scene sc = !req.scene.empty()  ? scene::loadScene(req.scene)
+                          : !req.mesh.empty() ? scene::meshScene(req.mesh)
+                                              : scene::defaultScene();
+  const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
   const projection::Site site =
-      req.site.empty() ? projection::defaultSite() : projection::loadSite(req.site);
+      siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);
   const projection::SiteProjection sp = projection::projectSite(site);
   const projection::Viewing& v = sp.viewing;
-  scene::Mesh mesh;
-  scene::Phantom phantom;
-  const bool usePhantom = req.mesh.empty();
-  if (usePhantom)
-    phantom = scene::makePhantom();
-  else
-    mesh = scene::loadMesh(req.mesh);
+  const scene::SceneInstance inst = scene::instantiate(sc, v);
   int width = req.width, height = req.height;
   if (width == 0) {
     width = sp.projector ? sp.projector->parameters().resolution.x : 1024;
@@ -94,48 +82,17 @@ RenderResult runRender(const RenderRequest& req) {
   table.positions = {glm::vec3(v.C1 + below), glm::vec3(v.C2 + below),
                      glm::vec3(v.C2 + v.C3 - v.C1 + below), glm::vec3(v.C3 + below)};
   table.indices = {0, 1, 2, 0, 2, 3};
-  std::vector<SceneDraw> items;
+  std::vector<scene::DrawItem> items;
   items.push_back({"window (the table top: background, no depth write)",
                    &table,
                    nullptr,
                    glm::dmat4(1.0),
                    glm::vec4(0.22f, 0.24f, 0.28f, 1.0f),
-                   raster::Shading::Flat,
                    false,
                    {}});
-
+  items.insert(items.end(), inst.items.begin(), inst.items.end());
   const std::vector<uint32_t> woven = scene::wovenTexture();
   const raster::Texture linenTexture = raster::Texture::fromRgba8(256, 256, woven, true);
-  std::string meshName;
-  if (usePhantom) {
-    // The default scene: the phantom in the window, the linen peeled half way.
-    scene::PhantomPose pose;
-    pose.peel[static_cast<size_t>(scene::PhantomObject::Linen)] = 0.5;
-    meshName = "built-in: the phantom (124,355 triangles), linen peeled to 0.5";
-    const glm::dmat4 worldFromBody = scene::placePhantom(phantom, v, pose.turntableDeg);
-    const glm::dmat4 eyeFromBody = v.viewFromWorld * worldFromBody;
-    for (const scene::PhantomObjectInfo& info : scene::phantomObjects()) {
-      SceneDraw d{std::string(info.name), &phantom[info.object],    nullptr, worldFromBody,
-                  info.material.color,    raster::Shading::Lambert, true,    {}};
-      if (info.material.woven) {
-        d.uvs = &phantom.linenUvs;
-        d.shading = raster::Shading::Textured;
-      }
-      for (const glm::dvec4& plane : scene::peelPlanes(phantom, info.object, pose))
-        d.eyePlanes.push_back(raster::specifyClipPlane(plane, eyeFromBody));
-      items.push_back(std::move(d));
-    }
-  } else {
-    meshName = req.mesh;
-    items.push_back({meshName,
-                     &mesh,
-                     nullptr,
-                     scene::placeOnWindow(mesh, v),
-                     glm::vec4(0.87f, 0.80f, 0.68f, 1.0f),
-                     raster::Shading::Lambert,
-                     true,
-                     {}});
-  }
 
   // A light above the table, towards the viewer's side, in world space.
   const glm::dvec3 lightWorld = glm::normalize(0.2 * v.h - 0.4 * v.u + v.n);
@@ -143,7 +100,8 @@ RenderResult runRender(const RenderRequest& req) {
   ordered_json meshesJson = ordered_json::array();
   ordered_json planesJson = ordered_json::array();
   uint32_t base = 0;
-  for (const SceneDraw& it : items) {
+  for (const scene::DrawItem& it : items) {
+    const bool background = &it == &items.front();
     raster::DrawCall d;
     d.positions = it.mesh->positions;
     d.normals = it.mesh->normals;
@@ -152,17 +110,18 @@ RenderResult runRender(const RenderRequest& req) {
       d.uvs = *it.uvs;
     d.clipFromObject = sp.clipFromWorld * it.worldFromObject;
     d.eyeFromObject = v.viewFromWorld * it.worldFromObject;
-    for (size_t k = 0; k < it.eyePlanes.size() && k < raster::kMaxClipPlanes; ++k) {
-      d.clipPlanes[k] = it.eyePlanes[k];
+    // The planes are the object's: given under its modelview, GL style.
+    for (size_t k = 0; k < it.planes.size() && k < raster::kMaxClipPlanes; ++k) {
+      const glm::dvec4 eye = raster::specifyClipPlane(it.planes[k], d.eyeFromObject);
+      d.clipPlanes[k] = eye;
       d.clipPlaneMask |= 1u << k;
-      planesJson.push_back(
-          {{"mesh", it.name},
-           {"eye_plane",
-            {it.eyePlanes[k].x, it.eyePlanes[k].y, it.eyePlanes[k].z, it.eyePlanes[k].w}}});
+      planesJson.push_back({{"mesh", it.name}, {"eye_plane", {eye.x, eye.y, eye.z, eye.w}}});
     }
-    d.state.shading = it.shading;
+    d.state.shading = background ? raster::Shading::Flat
+                      : it.woven ? raster::Shading::Textured
+                                 : raster::Shading::Lambert;
     d.state.color = it.color;
-    d.state.depthWrite = it.depthWrite;
+    d.state.depthWrite = !background;
     d.state.texture = &linenTexture;
     // Objects are only translated, rotated about n and uniformly scaled: the light's
     // object-space direction is the inverse rotation of the world one.
@@ -191,7 +150,7 @@ RenderResult runRender(const RenderRequest& req) {
 
   ordered_json j;
   j["site"] = site.file;
-  j["mesh"] = meshName;
+  j["scene"] = sc.file;
   j["size"] = {width, height};
   j["isa"] = std::string(raster::toString(stats.isa));
   j["threads"] = stats.threads;

@@ -8,8 +8,10 @@
 namespace rtb {
 
 struct RenderRequest {
-  std::string site; // empty: the built-in default site
-  std::string mesh; // empty: the built-in default scene (the phantom, linen half peeled)
+  std::string site;  // empty: the built-in default site
+  std::string mesh;  // a mesh file, drawn alone
+  std::string scene; // a scene file; with neither, the built-in default scene (the phantom,
+                     // linen half peeled)
   std::string outDir = "out";
   int width = 0, height = 0; // 0: the projector's resolution, else 1024 x 768
   raster::Isa isa = raster::bestIsa();

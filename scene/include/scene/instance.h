@@ -1,0 +1,42 @@
+// A scene made concrete for a site: the meshes loaded or generated, each with its
+// transform, colour, texture and clip planes. What the rasteriser and the oracles draw.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <projection/viewing.h>
+#include <scene/mesh.h>
+#include <scene/phantom.h>
+#include <scene/scene_file.h>
+
+namespace scene {
+
+struct DrawItem {
+  std::string name;
+  const Mesh* mesh = nullptr;
+  const std::vector<glm::vec2>* uvs = nullptr; // set for the woven texture
+  glm::dmat4 worldFromObject{1.0};
+  glm::vec4 color{1.0f};
+  bool woven = false;             // textured with wovenTexture()
+  std::vector<glm::dvec4> planes; // clip planes in the object's frame, keep dot >= 0
+};
+
+struct SceneInstance {
+  std::unique_ptr<Phantom> phantom; // when a mesh is a phantom object
+  std::vector<std::unique_ptr<Mesh>> files;
+  std::vector<DrawItem> items; // in the scene's order
+};
+
+// Loads the scene's mesh files (resolved against the scene file's folder) and builds the
+// draw items. Throws projection::InputError naming the scene file and the mesh entry
+// (or the mesh file) for what cannot be drawn.
+SceneInstance instantiate(const Scene& scene, const projection::Viewing& window);
+
+// A rotation by `degrees` about the window normal through the window centre.
+glm::dmat4 turntable(const projection::Viewing& window, double degrees);
+
+} // namespace scene

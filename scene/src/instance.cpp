@@ -1,0 +1,94 @@
+#include <limits>
+
+#include <fmt/format.h>
+
+#include <projection/errors.h>
+#include <scene/instance.h>
+
+namespace scene {
+
+glm::dmat4 turntable(const projection::Viewing& w, double degrees) {
+  const double a = glm::radians(degrees);
+  const glm::dvec3 h2 = std::cos(a) * w.h + std::sin(a) * w.u;
+  const glm::dvec3 u2 = -std::sin(a) * w.h + std::cos(a) * w.u;
+  const glm::dmat3 R = glm::dmat3(h2, u2, w.n) * glm::transpose(glm::dmat3(w.h, w.u, w.n));
+  glm::dmat4 m(R);
+  m[3] = glm::dvec4(w.C - R * w.C, 1.0);
+  return m;
+}
+
+SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
+  SceneInstance inst;
+  auto fail = [&](size_t i, const std::string& key, const std::string& why) {
+    const std::string field = fmt::format("mesh[{}].{}", i, key);
+    throw projection::InputError(scene.file, scene.lines.count(field) ? scene.lines.at(field) : 0,
+                                 field, why);
+  };
+  bool needPhantom = false;
+  for (const SceneMesh& m : scene.meshes)
+    needPhantom = needPhantom || m.phantom.has_value();
+  if (needPhantom)
+    inst.phantom = std::make_unique<Phantom>(makePhantom(scene.phantomTriangles));
+  const glm::dmat4 turn = turntable(w, scene.turntableDeg);
+  PhantomPose pose;
+  pose.lateral = scene.lateral;
+  for (const SceneMesh& m : scene.meshes)
+    if (m.phantom)
+      pose.peel[static_cast<size_t>(*m.phantom)] = m.peel;
+
+  for (size_t i = 0; i < scene.meshes.size(); ++i) {
+    const SceneMesh& sm = scene.meshes[i];
+    DrawItem item;
+    const glm::dmat4 scale = glm::dmat4(glm::dmat3(sm.scale));
+    const glm::dmat4 shift = [&] {
+      glm::dmat4 t(1.0);
+      t[3] = glm::dvec4(sm.translate.x * w.h + sm.translate.y * w.u + sm.translate.z * w.n, 1.0);
+      return t;
+    }();
+    Material material = materialNamed("bone").value();
+    if (sm.phantom) {
+      const PhantomObjectInfo& info = phantomObjects()[static_cast<size_t>(*sm.phantom)];
+      item.name = std::string(info.name);
+      item.mesh = &(*inst.phantom)[*sm.phantom];
+      material = info.material;
+      const glm::dmat4 popup = scene.popup == sm.phantom
+                                   ? popupTransform(*inst.phantom, *sm.phantom, scene.popupT)
+                                   : glm::dmat4(1.0);
+      const glm::dmat4 bodyFromObject = popup * scale;
+      item.worldFromObject =
+          shift * placePhantom(*inst.phantom, w, scene.turntableDeg) * bodyFromObject;
+      // Peel planes belong to the body, whatever moves the object within it.
+      for (const glm::dvec4& plane : peelPlanes(*inst.phantom, *sm.phantom, pose))
+        item.planes.push_back(plane * bodyFromObject);
+      if (*sm.phantom == PhantomObject::Linen)
+        item.uvs = &inst.phantom->linenUvs;
+    } else {
+      item.name = sm.file;
+      inst.files.push_back(std::make_unique<Mesh>(loadMesh(scene.resolve(sm.file))));
+      item.mesh = inst.files.back().get();
+      item.worldFromObject = shift * turn * placeOnWindow(*item.mesh, w) * scale;
+      if (sm.peel > 0.0) { // the transversal plane on the mesh's own y extent
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const glm::vec3& p : item.mesh->positions) {
+          lo = std::min(lo, double(p.y));
+          hi = std::max(hi, double(p.y));
+        }
+        item.planes.push_back(glm::dvec4(0.0, 1.0, 0.0, -(lo + sm.peel * (hi - lo))) * scale);
+      }
+    }
+    if (!sm.material.empty())
+      material = materialNamed(sm.material).value();
+    item.color = sm.color ? glm::vec4(glm::vec3(*sm.color), 1.0f) : material.color;
+    item.woven = sm.texture.empty() ? material.woven && !sm.color : sm.texture == "woven";
+    if (item.woven && item.uvs == nullptr) {
+      if (sm.texture == "woven")
+        fail(i, "texture",
+             "the woven texture needs texture coordinates; only the phantom's linen has them");
+      item.woven = false; // a woven material on a mesh without coordinates: its colour only
+    }
+    inst.items.push_back(std::move(item));
+  }
+  return inst;
+}
+
+} // namespace scene
