@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The whole test suite: install what is missing, build warnings-as-errors, and
-# run every test through CTest, once optimised and once under ASan + UBSan.
+# The whole test suite: install what is missing, fetch the real test meshes, build
+# warnings-as-errors, run every test through CTest, once optimised and once under
+# ASan + UBSan, then fuzz the mesh loader briefly.
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
+scripts/fetch-meshes.sh   # real meshes from Debian's libcgal-demo, into .cache/meshes
 jobs=$(nproc)
 for preset in release asan; do
   echo "== $preset"
@@ -11,3 +13,4 @@ for preset in release asan; do
   cmake --build --preset "$preset" -j "$jobs"
   ctest --preset "$preset" -j "$jobs"
 done
+tests/fuzz/run.sh 20      # the mesh loader under libFuzzer, when clang is installed

@@ -8,6 +8,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 
 add_library(scene
   src/mesh.cpp
+  src/mesh_text.cpp
   src/phantom.cpp
   src/scene_file.cpp
   src/instance.cpp

@@ -7,6 +7,7 @@
 #include <map>
 
 #include <projection/errors.h>
+#include <projection/toml_fields.h>
 #include <scene/mesh.h>
 
 namespace scene {
@@ -39,24 +40,29 @@ Mesh loadMesh(const std::string& path) {
                  [](unsigned char c) { return std::tolower(c); });
   if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl")
     fail(path, "unknown mesh format \"" + ext + "\" (expected .obj, .off, .ply or .stl)");
-  OMesh om;
-  OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::read_mesh(om, path, opt))
-    fail(path, "cannot read mesh (malformed or truncated " + ext.substr(1) + " file)");
-  if (om.n_faces() == 0)
-    fail(path, "mesh has no faces");
   Mesh m;
-  m.positions.reserve(om.n_vertices());
-  for (const auto& v : om.vertices()) {
-    const auto p = om.point(v);
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxCoordinate)
-        fail(path, "vertex " + std::to_string(v.idx()) + " has a non-finite or huge coordinate");
-    m.positions.emplace_back(p[0], p[1], p[2]);
+  if (ext == ".off" || ext == ".obj") {
+    const std::string text = projection::readTextFile(path, "mesh file");
+    m = ext == ".off" ? parseOff(text, path) : parseObj(text, path);
+  } else {
+    OMesh om;
+    OpenMesh::IO::Options opt;
+    if (!OpenMesh::IO::read_mesh(om, path, opt))
+      fail(path, "cannot read mesh (malformed or truncated " + ext.substr(1) + " file)");
+    if (om.n_faces() == 0)
+      fail(path, "mesh has no faces");
+    m.positions.reserve(om.n_vertices());
+    for (const auto& v : om.vertices()) {
+      const auto p = om.point(v);
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxCoordinate)
+          fail(path, "vertex " + std::to_string(v.idx()) + " has a non-finite or huge coordinate");
+      m.positions.emplace_back(p[0], p[1], p[2]);
+    }
+    for (const auto& f : om.faces())
+      for (const auto& v : om.fv_range(f))
+        m.indices.push_back(static_cast<uint32_t>(v.idx()));
   }
-  for (const auto& f : om.faces())
-    for (const auto& v : om.fv_range(f))
-      m.indices.push_back(static_cast<uint32_t>(v.idx()));
   // Area-weighted vertex normals from the triangles.
   m.normals.assign(m.positions.size(), glm::vec3(0.0f));
   for (size_t t = 0; t < m.indices.size(); t += 3) {

@@ -109,3 +109,67 @@ TEST_CASE("the icosphere and the placement rule", "[scene][mesh]") {
   REQUIRE(std::abs(lo.y + hi.y) < 1e-3);
   REQUIRE(std::abs((hi.x - lo.x) - 0.9 * sp.viewing.width) < 1e-3);
 }
+
+TEST_CASE("robust loading: every bad mesh names the file and the line", "[scene][mesh]") {
+  struct Case {
+    const char* what;
+    const char* ext;
+    std::string text;
+    int line; // 0: no line (the problem is at the end of the file or the whole file)
+  };
+  const std::vector<Case> cases = {
+      {"truncated vertices", "off", "OFF\n4 1 0\n0 0 0\n1 0 0\n", 0},
+      {"truncated faces", "off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 0},
+      {"index out of range", "off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", 6},
+      {"negative index", "off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", 6},
+      {"face of two vertices", "off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", 6},
+      {"face shorter than its size", "off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", 6},
+      {"NaN coordinate", "off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", 4},
+      {"huge coordinate", "off", "OFF\n3 1 0\n0 0 0\n1e30 0 0\n0 1 0\n3 0 1 2\n", 4},
+      {"no faces", "off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", 0},
+      {"not a number", "off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", 4},
+      {"trailing data", "off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", 7},
+      {"OFF variant", "off", "COFF\n3 1 0\n0 0 0 1 1 1 1\n", 1},
+      {"empty", "off", "", 0},
+      {"obj index out of range", "obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4},
+      {"obj negative index", "obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n", 4},
+      {"obj index 0", "obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4},
+      {"obj face of two", "obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", 3},
+      {"obj NaN", "obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", 2},
+      {"obj unknown statement", "obj", "v 0 0 0\nvx 1 0 0\n", 2},
+      {"obj no faces", "obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", 0},
+  };
+  Scratch s;
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const std::string path = s.write(std::string("bad.") + c.ext, c.text);
+    try {
+      scene::loadMesh(path);
+      FAIL("accepted");
+    } catch (const projection::InputError& e) {
+      INFO(e.what());
+      REQUIRE(e.file() == path);
+      REQUIRE(e.line() == c.line);
+      REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
+    }
+  }
+  // Polygons are triangulated as fans, in both text formats.
+  REQUIRE(scene::parseOff("OFF\n5 1 0\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 1 0\n5 0 1 2 3 4\n", "p.off")
+              .triangles() == 3);
+  REQUIRE(scene::parseObj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1/1 2/2/2 3//3 4\n", "p.obj")
+              .triangles() == 2);
+}
+
+TEST_CASE("the real meshes from libcgal-demo load and render", "[scene][mesh]") {
+  // scripts/fetch-meshes.sh (run by test.sh) puts them in the cache; they must be there.
+  const fs::path cache = fs::path(RTB_SOURCE_DIR) / ".cache" / "meshes";
+  const std::pair<const char*, size_t> meshes[] = {{"bunny00.off", 75408}, {"head.off", 2918},
+                                                   {"femur.off", 7798},    {"elephant.off", 5558},
+                                                   {"cow.off", 5804},      {"fandisk.off", 12946}};
+  for (const auto& [name, triangles] : meshes) {
+    INFO(name << " (run scripts/fetch-meshes.sh)");
+    REQUIRE(fs::exists(cache / name));
+    const scene::Mesh m = scene::loadMesh((cache / name).string());
+    REQUIRE(m.triangles() == triangles);
+  }
+}

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -22,11 +23,20 @@ struct Mesh {
 // Largest absolute coordinate accepted in a mesh file.
 inline constexpr float kMaxCoordinate = 1e6f;
 
-// Reads a mesh. Faces with more than three vertices are triangulated as fans.
-// Vertex normals are computed (area-weighted face normals) when the file has none.
-// Throws projection::InputError naming the file for a file that cannot be read, an
-// unknown format, no faces, or non-finite or huge coordinates; no partial mesh.
+// Reads a mesh. OFF and OBJ are read by the testbed's strict readers below; PLY and STL
+// through OpenMesh. Faces with more than three vertices are triangulated as fans.
+// Vertex normals are computed (area-weighted face normals); normals in the file are
+// not used. Throws projection::InputError naming the file (and, where it can, the line)
+// for a file that cannot be read, an unknown format, a truncated file, an index out of
+// range or negative, a face of fewer than 3 vertices, non-finite or huge coordinates,
+// or no faces; no partial mesh.
 Mesh loadMesh(const std::string& path);
+
+// The strict readers, on text in memory (`name` is used in errors). Plain OFF only
+// (not COFF, NOFF, ...); OBJ: v and f (v, v/t, v/t/n, v//n; negative, relative indices
+// are refused), other statements that carry no geometry are ignored. No normals.
+Mesh parseOff(std::string_view text, const std::string& name);
+Mesh parseObj(std::string_view text, const std::string& name);
 
 // The unit sphere as a subdivided icosahedron: 20 * 4^subdivisions triangles.
 Mesh icosphere(int subdivisions);
