@@ -2,9 +2,14 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
+
+#include <fmt/format.h>
 
 #include <projection/errors.h>
 #include <projection/toml_fields.h>
@@ -28,6 +33,49 @@ struct QuietOpenMesh {
   }
 };
 
+// The vertex and face counts a PLY header declares.
+std::pair<size_t, size_t> plyCounts(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  size_t vertices = 0, faces = 0;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string w, kind;
+    size_t n = 0;
+    words >> w;
+    if (w == "element" && (words >> kind >> n)) {
+      if (kind == "vertex")
+        vertices = n;
+      else if (kind == "face")
+        faces = n;
+    }
+    if (w == "end_header")
+      break;
+  }
+  return {vertices, faces};
+}
+
+// What OpenMesh does not check: a binary STL's size must match its triangle count, an
+// ASCII STL must end with "endsolid".
+void checkPlyOrStl(const std::string& path, const std::string& ext) {
+  if (ext != ".stl")
+    return;
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() >= 84) {
+    uint32_t n = 0;
+    std::memcpy(&n, bytes.data() + 80, 4);
+    if (bytes.size() == 84 + 50 * static_cast<uint64_t>(n))
+      return; // a complete binary STL
+  }
+  if (bytes.rfind("solid", 0) == 0) {
+    if (bytes.find("endsolid") == std::string::npos)
+      fail(path, "truncated ASCII STL (no endsolid)");
+    return;
+  }
+  fail(path, "truncated or malformed binary STL (its size does not match its triangle count)");
+}
+
 } // namespace
 
 Mesh loadMesh(const std::string& path) {
@@ -45,12 +93,23 @@ Mesh loadMesh(const std::string& path) {
     const std::string text = projection::readTextFile(path, "mesh file");
     m = ext == ".off" ? parseOff(text, path) : parseObj(text, path);
   } else {
+    checkPlyOrStl(path, ext);
     OMesh om;
     OpenMesh::IO::Options opt;
     if (!OpenMesh::IO::read_mesh(om, path, opt))
       fail(path, "cannot read mesh (malformed or truncated " + ext.substr(1) + " file)");
     if (om.n_faces() == 0)
-      fail(path, "mesh has no faces");
+      fail(path,
+           "mesh has no faces (or none that could be read: truncated, or indices out of range)");
+    if (ext == ".ply") {
+      const auto [vertices, faces] = plyCounts(path);
+      // A polygon becomes one or more triangles: fewer triangles than faces declared means
+      // faces were dropped (truncated file, indices out of range).
+      if (om.n_vertices() != vertices || om.n_faces() < faces)
+        fail(path, fmt::format("{} vertices and {} faces declared, {} and {} read (truncated, or "
+                               "indices out of range)",
+                               vertices, faces, om.n_vertices(), om.n_faces()));
+    }
     m.positions.reserve(om.n_vertices());
     for (const auto& v : om.vertices()) {
       const auto p = om.point(v);

@@ -153,6 +153,23 @@ TEST_CASE("robust loading: every bad mesh names the file and the line", "[scene]
       REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
     }
   }
+  // PLY and STL (read through OpenMesh, checked around it).
+  const std::string plyHead =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n";
+  std::string stl(80, '\0');
+  const uint32_t five = 5; // declares 5 triangles, holds 1
+  stl.append(reinterpret_cast<const char*>(&five), 4).append(50, '\0');
+  for (const std::pair<std::string, std::string>& bad :
+       {std::pair<std::string, std::string>{"truncated.ply", plyHead + "3 0 1 2\n"},
+        {"range.ply", plyHead + "3 0 1 2\n3 0 1 7\n"},
+        {"truncated.stl", stl},
+        {"truncated_ascii.stl", "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\n"}}) {
+    INFO(bad.first);
+    const std::string path = s.write(bad.first, bad.second);
+    REQUIRE_THROWS_AS(scene::loadMesh(path), projection::InputError);
+  }
   // Polygons are triangulated as fans, in both text formats.
   REQUIRE(scene::parseOff("OFF\n5 1 0\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 1 0\n5 0 1 2 3 4\n", "p.off")
               .triangles() == 3);

@@ -139,3 +139,21 @@ TEST_CASE("rtb render --scene draws a scene file", "[tools][render]") {
   // skin: its peel plane and the lateral plane; linen: the same two.
   REQUIRE(j.at("clip_planes").size() == 4);
 }
+
+TEST_CASE("rtb render --triangles and rtb texture", "[tools][render]") {
+  Scratch s;
+  const fs::path out = s.dir / "frame";
+  const Run r =
+      rtb("render --triangles 20000 --size 160x120 --out \"" + out.string() + "\"", s.dir);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
+  REQUIRE(std::abs(j.at("triangles").at("submitted").get<int>() - 2 - 20000) < 400);
+  const Run t = rtb("texture --size 64 --out \"" + (s.dir / "linen.png").string() + "\"", s.dir);
+  REQUIRE(t.exitCode == 0);
+  auto in = OIIO::ImageInput::open((s.dir / "linen.png").string());
+  REQUIRE(in);
+  REQUIRE(in->spec().width == 64);
+  REQUIRE(in->spec().nchannels == 4);
+  REQUIRE(rtb("texture --size 100", s.dir).exitCode == 2);
+}

@@ -16,6 +16,8 @@
 #include <projection/site.h>
 #include <raster/framebuffer.h>
 #include <raster/isa.h>
+#include <scene/image_io.h>
+#include <scene/phantom.h>
 
 namespace {
 
@@ -82,6 +84,19 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--isa", isa, "scalar, sse4, avx2, avx512 or best (default)");
   renderCmd->add_option("--threads", render.threads, "Threads (default 0: all cores)")
       ->check(CLI::NonNegativeNumber);
+  renderCmd
+      ->add_option("--triangles", render.phantomTriangles,
+                   "Generate the phantom with about this many triangles (default: the "
+                   "scene's, 124355)")
+      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
+
+  std::string textureOut = "linen.png";
+  int textureSize = 256;
+  CLI::App* textureCmd =
+      app.add_subcommand("texture", "Write the linen's woven texture as an image (OpenImageIO)");
+  textureCmd->add_option("--out", textureOut, "Image file (default: linen.png)");
+  textureCmd->add_option("--size", textureSize, "Width and height, a power of two (default 256)")
+      ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048}));
 
   try {
     app.parse(argc, argv);
@@ -103,6 +118,21 @@ int main(int argc, char** argv) {
         parseSize(size, render.width, render.height);
       const rtb::RenderResult r = rtb::runRender(render);
       std::cout << r.summary << "\n";
+    }
+    if (textureCmd->parsed()) {
+      const std::vector<uint32_t> t = scene::wovenTexture(textureSize);
+      std::vector<uint8_t> rgba(t.size() * 4);
+      for (int y = 0; y < textureSize; ++y) // rows bottom-up in memory, top-down in files
+        for (int x = 0; x < textureSize; ++x)
+          for (int k = 0; k < 4; ++k)
+            rgba[(static_cast<size_t>(textureSize - 1 - y) * textureSize + x) * 4 + k] =
+                static_cast<uint8_t>(t[static_cast<size_t>(y) * textureSize + x] >> (8 * k));
+      try {
+        scene::writeRgba8(textureOut, textureSize, textureSize, rgba);
+      } catch (const std::exception& e) {
+        throw UsageError(e.what());
+      }
+      std::cout << "rtb texture: wrote " << textureOut << "\n";
     }
     if (explain->parsed()) {
       const projection::SiteProjection sp = projection::projectSite(siteFrom(sitePath));

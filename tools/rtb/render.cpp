@@ -59,9 +59,11 @@ private:
 
 RenderResult runRender(const RenderRequest& req) {
   // Everything that can be wrong with the input is found before anything is written.
-  const scene::Scene sc = !req.scene.empty()  ? scene::loadScene(req.scene)
-                          : !req.mesh.empty() ? scene::meshScene(req.mesh)
-                                              : scene::defaultScene();
+  scene::Scene sc = !req.scene.empty()  ? scene::loadScene(req.scene)
+                    : !req.mesh.empty() ? scene::meshScene(req.mesh)
+                                        : scene::defaultScene();
+  if (req.phantomTriangles > 0)
+    sc.phantomTriangles = req.phantomTriangles;
   const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
   const projection::Site site =
       siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);

@@ -16,6 +16,7 @@ struct RenderRequest {
   int width = 0, height = 0; // 0: the projector's resolution, else 1024 x 768
   raster::Isa isa = raster::bestIsa();
   int threads = 0;
+  uint64_t phantomTriangles = 0; // 0: the scene's budget
 };
 
 struct RenderResult {
