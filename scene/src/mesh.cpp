@@ -122,12 +122,16 @@ Mesh loadMesh(const std::string& path) {
       for (const auto& v : om.fv_range(f))
         m.indices.push_back(static_cast<uint32_t>(v.idx()));
   }
-  // Area-weighted vertex normals from the triangles.
+  computeNormals(m);
+  return m;
+}
+
+void computeNormals(Mesh& m) {
   m.normals.assign(m.positions.size(), glm::vec3(0.0f));
   for (size_t t = 0; t < m.indices.size(); t += 3) {
     const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]],
                     c = m.positions[m.indices[t + 2]];
-    const glm::vec3 n = glm::cross(b - a, c - a);
+    const glm::vec3 n = glm::cross(b - a, c - a); // length: twice the area
     for (int k = 0; k < 3; ++k)
       m.normals[m.indices[t + k]] += n;
   }
@@ -135,7 +139,6 @@ Mesh loadMesh(const std::string& path) {
     const float l = glm::length(n);
     n = l > 0.0f ? n / l : glm::vec3(0.0f, 0.0f, 1.0f);
   }
-  return m;
 }
 
 Mesh icosphere(int subdivisions) {

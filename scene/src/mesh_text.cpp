@@ -1,5 +1,6 @@
 // Strict readers for the text formats OFF and OBJ: every problem is an InputError with
 // the file and the line; nothing is returned unless the whole file is good.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -112,7 +113,10 @@ Mesh parseOff(std::string_view text, const std::string& name) {
   if (nv < 0 || nf < 0 || nv > (int64_t(1) << 28) || nf > (int64_t(1) << 28))
     lines.fail("vertex or face count out of range");
   Mesh m;
-  m.positions.reserve(static_cast<size_t>(nv));
+  // Reserve no more than the file can hold (a vertex line takes at least 6 bytes), so
+  // that a tiny file declaring 2^28 vertices is refused as truncated, not by running out
+  // of memory first.
+  m.positions.reserve(std::min(static_cast<size_t>(nv), text.size() / 6));
   for (int64_t i = 0; i < nv; ++i) {
     if (!lines.next(t))
       lines.failAtEnd("truncated: " + std::to_string(nv) + " vertices declared, " +

@@ -79,21 +79,6 @@ void addRings(Mesh& m, const RingShape& f, int s, int k, std::vector<glm::vec2>*
     m.indices.insert(m.indices.end(), {top, ring(k - 1, j + 1), ring(k - 1, j)});
 }
 
-void computeNormals(Mesh& m) {
-  m.normals.assign(m.positions.size(), glm::vec3(0.0f));
-  for (size_t t = 0; t < m.indices.size(); t += 3) {
-    const glm::vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]],
-                    c = m.positions[m.indices[t + 2]];
-    const glm::vec3 n = glm::cross(b - a, c - a);
-    for (int k = 0; k < 3; ++k)
-      m.normals[m.indices[t + k]] += n;
-  }
-  for (glm::vec3& n : m.normals) {
-    const float l = glm::length(n);
-    n = l > 0.0f ? n / l : glm::vec3(0.0f, 0.0f, 1.0f);
-  }
-}
-
 // An ellipsoid with the given centre and half-axes, its axis along y.
 RingShape ellipsoid(dvec3 c, dvec3 r) {
   return {[=](double t) { return c.y - r.y * std::cos(std::numbers::pi * t); },

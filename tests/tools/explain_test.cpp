@@ -7,53 +7,19 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include <projection/site.h>
+
+#include "test_util.h"
 
 namespace fs = std::filesystem;
 using namespace projection;
 
 namespace {
 
-struct Run {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// A scratch directory of the test's own, removed afterwards.
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() /
-          ("rtb_explain_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++));
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-};
-
-Run rtb(const std::string& args) {
-  Scratch s;
-  const std::string cmd = std::string("\"") + RTB_EXECUTABLE + "\" " + args + " >\"" +
-                          (s.dir / "out").string() + "\" 2>\"" + (s.dir / "err").string() + "\"";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(s.dir / "out");
-  r.err = slurp(s.dir / "err");
-  return r;
-}
+using testutil::rtb;
+using testutil::Run;
+using testutil::Scratch;
 
 std::vector<double> numbers(const nlohmann::json& j) {
   return j.get<std::vector<double>>();

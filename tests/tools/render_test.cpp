@@ -7,58 +7,27 @@
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include <projection/site.h>
 #include <raster/isa.h>
+
+#include "test_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int exitCode = -1;
-  std::string out, err;
-};
+using testutil::Scratch;
+using testutil::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    static int n = 0;
-    dir = fs::temp_directory_path() /
-          ("rtb_render_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-};
-
-Run rtb(const std::string& args, const fs::path& scratch) {
-  const std::string cmd = std::string("\"") + RTB_EXECUTABLE + "\" " + args + " >\"" +
-                          (scratch / "stdout").string() + "\" 2>\"" +
-                          (scratch / "stderr").string() + "\"";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(scratch / "stdout");
-  r.err = slurp(scratch / "stderr");
-  fs::remove(scratch / "stdout");
-  fs::remove(scratch / "stderr");
-  return r;
-}
+using testutil::rtb;
 
 } // namespace
 
 TEST_CASE("rtb render writes the default frame and its report", "[tools][render]") {
   Scratch s;
   const fs::path out = s.dir / "frame";
-  const Run r = rtb("render --out \"" + out.string() + "\" --threads 2", s.dir);
+  const testutil::Run r = rtb("render --out \"" + out.string() + "\" --threads 2");
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
   for (const char* f : {"color.png", "depth.exr", "prim.exr", "frame.json"})
@@ -116,7 +85,7 @@ TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools]
       cases.push_back("render --isa " + std::string(raster::toString(isa)) + " " + out);
   for (const std::string& args : cases) {
     INFO(args);
-    const Run r = rtb(args, s.dir);
+    const testutil::Run r = rtb(args);
     INFO(r.err);
     REQUIRE(r.exitCode == 2);
     REQUIRE(r.out.empty());
@@ -128,10 +97,9 @@ TEST_CASE("rtb render: bad input is one line, exit 2, nothing written", "[tools]
 TEST_CASE("rtb render --scene draws a scene file", "[tools][render]") {
   Scratch s;
   const fs::path out = s.dir / "frame";
-  const Run r =
+  const testutil::Run r =
       rtb("render --scene \"" + std::string(RTB_SOURCE_DIR) +
-              "/scenes/peeled_turned.toml\" --out \"" + out.string() + "\" --size 320x240",
-          s.dir);
+          "/scenes/peeled_turned.toml\" --out \"" + out.string() + "\" --size 320x240");
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
@@ -143,17 +111,17 @@ TEST_CASE("rtb render --scene draws a scene file", "[tools][render]") {
 TEST_CASE("rtb render --triangles and rtb texture", "[tools][render]") {
   Scratch s;
   const fs::path out = s.dir / "frame";
-  const Run r =
-      rtb("render --triangles 20000 --size 160x120 --out \"" + out.string() + "\"", s.dir);
+  const testutil::Run r =
+      rtb("render --triangles 20000 --size 160x120 --out \"" + out.string() + "\"");
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
   REQUIRE(std::abs(j.at("triangles").at("submitted").get<int>() - 2 - 20000) < 400);
-  const Run t = rtb("texture --size 64 --out \"" + (s.dir / "linen.png").string() + "\"", s.dir);
+  const testutil::Run t = rtb("texture --size 64 --out \"" + (s.dir / "linen.png").string() + "\"");
   REQUIRE(t.exitCode == 0);
   auto in = OIIO::ImageInput::open((s.dir / "linen.png").string());
   REQUIRE(in);
   REQUIRE(in->spec().width == 64);
   REQUIRE(in->spec().nchannels == 4);
-  REQUIRE(rtb("texture --size 100", s.dir).exitCode == 2);
+  REQUIRE(rtb("texture --size 100").exitCode == 2);
 }

@@ -38,6 +38,9 @@ Mesh loadMesh(const std::string& path);
 Mesh parseOff(std::string_view text, const std::string& name);
 Mesh parseObj(std::string_view text, const std::string& name);
 
+// Area-weighted vertex normals from the triangles (unit length; +z where undefined).
+void computeNormals(Mesh& mesh);
+
 // The unit sphere as a subdivided icosahedron: 20 * 4^subdivisions triangles.
 Mesh icosphere(int subdivisions);
 

@@ -1,0 +1,62 @@
+// Shared by the tests that touch files or run the rtb program.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace testutil {
+
+namespace fs = std::filesystem;
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A scratch directory of the test's own, removed afterwards.
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    static int n = 0;
+    dir = fs::temp_directory_path() /
+          ("rtb_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  // Writes a file into the directory and returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  }
+};
+
+struct Run {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+// Runs the rtb program with the arguments (a shell command line), capturing its output.
+inline Run rtb(const std::string& args) {
+  Scratch s;
+  const std::string cmd = std::string("\"") + RTB_EXECUTABLE + "\" " + args + " >\"" +
+                          (s.dir / "stdout").string() + "\" 2>\"" + (s.dir / "stderr").string() +
+                          "\"";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(s.dir / "stdout");
+  r.err = slurp(s.dir / "stderr");
+  return r;
+}
+
+} // namespace testutil
