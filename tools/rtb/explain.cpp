@@ -238,7 +238,7 @@ std::string explainText(const SiteProjection& sp) {
   }
   if (sp.projector)
     fmt::format_to(o, "  (\"lands off by\": distance from the corner to where the projector "
-                      "actually puts it; the keystone check of `rtb keystone` in detail)\n");
+                      "actually puts it, through the projector model)\n");
   return out;
 }
 
