@@ -7,6 +7,8 @@
 // so both get bit-identical points and the mesh stays watertight.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "stages.h"
 
@@ -68,8 +70,13 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
                    uint32_t first, uint32_t last, ClipOutput& out) {
   static const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
+  const size_t nVertices = draw.positions.size();
   for (uint32_t t = first; t < last; ++t) {
     const uint32_t idx[3] = {draw.indices[3 * t], draw.indices[3 * t + 1], draw.indices[3 * t + 2]};
+    if (idx[0] >= nVertices || idx[1] >= nVertices || idx[2] >= nVertices) // before any use
+      throw std::invalid_argument("draw call " + std::to_string(out.draw) + ": index " +
+                                  std::to_string(std::max({idx[0], idx[1], idx[2]})) +
+                                  " is out of range (" + std::to_string(nVertices) + " vertices)");
     const uint32_t c0 = v.outcodes[idx[0]], c1 = v.outcodes[idx[1]], c2 = v.outcodes[idx[2]];
     if (c0 & c1 & c2)
       continue; // all three outside one plane

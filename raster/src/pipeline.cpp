@@ -34,9 +34,7 @@ void validate(const DrawCall& d, size_t index) {
   const size_t n = d.positions.size();
   if (d.indices.size() % 3 != 0)
     fail("the index count is not a multiple of 3");
-  for (uint32_t i : d.indices)
-    if (i >= n)
-      fail("index " + std::to_string(i) + " is out of range (" + std::to_string(n) + " vertices)");
+  // Indices are checked by the clipper, the first stage to read them, in parallel.
   if (!d.normals.empty() && d.normals.size() != n)
     fail("normals must be empty or one per position");
   if (!d.colors.empty() && d.colors.size() != n)

@@ -128,3 +128,23 @@ TEST_CASE("an ISA the CPU lacks, and bad options, are refused", "[raster][isa]")
     if (!isaSupported(isa))
       REQUIRE_THROWS_AS(Rasterizer({.isa = isa}), std::invalid_argument);
 }
+
+TEST_CASE("malformed draw calls are refused before anything is drawn", "[raster][isa]") {
+  const int W = 32, H = 32;
+  Mesh good;
+  good.triangle({2, 2, 0}, {30, 2, 0}, {2, 30, 0});
+  Mesh bad = good;
+  for (int i = 0; i < 5000; ++i) // the bad index far into the list, in a later chunk
+    bad.triangle({2, 2, 0}, {30, 2, 0}, {2, 30, 0});
+  bad.indices[3 * 4500 + 1] = static_cast<uint32_t>(bad.positions.size());
+  Framebuffer fb(W, H);
+  Rasterizer r({.isa = bestIsa(), .threads = 2});
+  const std::vector<DrawCall> draws = {good.draw(clipFromWindow(W, H)),
+                                       bad.draw(clipFromWindow(W, H))};
+  REQUIRE_THROWS_AS(r.draw(fb, draws), std::invalid_argument);
+  for (uint8_t c : coverage(fb))
+    REQUIRE(c == 0); // not even the good draw was drawn
+  DrawCall textured = good.draw(clipFromWindow(W, H));
+  textured.state.shading = Shading::Textured; // no texture, no coordinates
+  REQUIRE_THROWS_AS(r.draw(fb, std::span(&textured, 1)), std::invalid_argument);
+}
