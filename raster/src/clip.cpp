@@ -68,7 +68,6 @@ PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double
 
 void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
                    uint32_t first, uint32_t last, ClipOutput& out) {
-  static const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
   const size_t nVertices = draw.positions.size();
   for (uint32_t t = first; t < last; ++t) {
@@ -92,7 +91,7 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
     int n = 3;
     for (int k = 0; k < 3; ++k) {
       in[k].clip = glm::dvec4(v.clip[idx[k]]);
-      in[k].bary = glm::dvec3(kCorner[k]);
+      in[k].bary = glm::dvec3(kCornerBary[k]);
       for (int i = 0; i < kMaxClipPlanes; ++i)
         in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[idx[k] * kMaxClipPlanes + i] : 0.0;
     }

@@ -30,8 +30,6 @@ struct PlaneFitter {
   }
 };
 
-const glm::vec3 kCorner[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-
 // Sets up one triangle; false when it is culled (counted) or covers no pixel centre.
 // xy: the snapped positions; zw(k) gives vertex k's window depth and 1/w, read only
 // for triangles that survive culling.
@@ -86,8 +84,6 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
     vb1[k] = static_cast<double>(bary[o].y) * w.y;
     vb2[k] = static_cast<double>(bary[o].z) * w.y;
   }
-  s.refX = static_cast<float>(s.minX);
-  s.refY = static_cast<float>(s.minY);
   const PlaneFitter planes(px, py, s.minX, s.minY);
   planes.fit(vz, s.depth);
   planes.fit(vw, s.invW);
@@ -108,7 +104,7 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
       const uint32_t* idx = &draw.indices[3 * size_t(r.triangle)];
       const glm::i32vec2 xy[3] = {v.windowXY[idx[0]], v.windowXY[idx[1]], v.windowXY[idx[2]]};
       kept = setupOne(
-          xy, [&](int k) { return v.windowZW[idx[k]]; }, kCorner, cull, vp, s, counts);
+          xy, [&](int k) { return v.windowZW[idx[k]]; }, kCornerBary, cull, vp, s, counts);
     } else {
       const ClippedTriangle& c = in.clipped[r.clipped];
       const glm::i32vec2 xy[3] = {c.v[0].XY, c.v[1].XY, c.v[2].XY};

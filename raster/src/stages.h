@@ -78,6 +78,8 @@ WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp);
 // ClippedTriangles, whose bary[k] are the barycentric coordinates of vertex k in the
 // submitted triangle (its provenance), so attributes stay exact.
 inline constexpr uint32_t kUnclipped = 0xFFFFFFFFu;
+// The provenance of an unclipped triangle's vertices: the corners themselves.
+inline const glm::vec3 kCornerBary[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 struct TriangleRef {
   uint32_t triangle; // index of the submitted triangle in its draw
   uint32_t clipped;  // index into ClipOutput::clipped, or kUnclipped
@@ -105,16 +107,15 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
 // setup: fixed-point edge functions and interpolation planes.
 //
 // Edge e covers pixel (i, j) iff F_e(i, j) = A[e] i + B[e] j + K[e] >= 0; the top-left
-// rule is folded into K. Planes are p[0] * (x - refX) + p[1] * (y - refY) + p[2] at the
+// rule is folded into K. Planes are p[0] * (x - minX) + p[1] * (y - minY) + p[2] at the
 // pixel centre (x, y) = (i + 0.5, j + 0.5).
 struct TriangleSetup {
   int32_t A[3], B[3];
   int64_t K[3];
   int32_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
-  float refX, refY;
-  float depth[3];        // window depth
-  float invW[3];         // 1 / w
-  float baryOverW[2][3]; // b1 / w, b2 / w (source barycentrics)
+  float depth[3];                 // window depth
+  float invW[3];                  // 1 / w
+  float baryOverW[2][3];          // b1 / w, b2 / w (source barycentrics)
   uint32_t draw;
   uint32_t triangle;
 };

@@ -176,20 +176,18 @@ Mesh icosphere(int subdivisions) {
   return m;
 }
 
-glm::dmat4 placeOnWindow(const Mesh& mesh, const projection::Viewing& w) {
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()),
-      hi(-std::numeric_limits<double>::infinity());
+Bounds boundsOf(const Mesh& mesh) {
+  Bounds b{glm::dvec3(std::numeric_limits<double>::infinity()),
+           glm::dvec3(-std::numeric_limits<double>::infinity())};
   for (const glm::vec3& p : mesh.positions) {
-    lo = glm::min(lo, glm::dvec3(p));
-    hi = glm::max(hi, glm::dvec3(p));
+    b.lo = glm::min(b.lo, glm::dvec3(p));
+    b.hi = glm::max(b.hi, glm::dvec3(p));
   }
-  const glm::dvec3 extent = hi - lo;
-  const double sx = extent.x > 0 ? w.width / extent.x : std::numeric_limits<double>::infinity();
-  const double sy = extent.y > 0 ? w.height / extent.y : std::numeric_limits<double>::infinity();
-  double scale = 0.9 * std::min(sx, sy);
-  if (!std::isfinite(scale))
-    scale = 1.0;
-  const glm::dvec3 anchor(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), hi.z); // top centre
+  return b;
+}
+
+glm::dmat4 lieUnderWindow(const projection::Viewing& w, double scale, const Bounds& box) {
+  const glm::dvec3 anchor(0.5 * (box.lo.x + box.hi.x), 0.5 * (box.lo.y + box.hi.y), box.hi.z);
   const glm::dvec3 target = w.C - 0.005 * w.height * w.n;
   // worldFromObject = [scale h, scale u, scale n, target - scale (R anchor)].
   glm::dmat4 m(1.0);
@@ -198,6 +196,17 @@ glm::dmat4 placeOnWindow(const Mesh& mesh, const projection::Viewing& w) {
   m[2] = glm::dvec4(scale * w.n, 0.0);
   m[3] = glm::dvec4(target - scale * (anchor.x * w.h + anchor.y * w.u + anchor.z * w.n), 1.0);
   return m;
+}
+
+glm::dmat4 placeOnWindow(const Mesh& mesh, const projection::Viewing& w) {
+  const Bounds box = boundsOf(mesh);
+  const glm::dvec3 extent = box.hi - box.lo;
+  const double sx = extent.x > 0 ? w.width / extent.x : std::numeric_limits<double>::infinity();
+  const double sy = extent.y > 0 ? w.height / extent.y : std::numeric_limits<double>::infinity();
+  double scale = 0.9 * std::min(sx, sy);
+  if (!std::isfinite(scale))
+    scale = 1.0;
+  return lieUnderWindow(w, scale, box);
 }
 
 } // namespace scene

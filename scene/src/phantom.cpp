@@ -256,32 +256,15 @@ std::vector<uint32_t> wovenTexture(int size) {
   return t;
 }
 
-namespace {
-
-struct Extent {
-  dvec3 lo, hi;
-};
-Extent extentOf(const Mesh& m) {
-  Extent e{dvec3(std::numeric_limits<double>::infinity()),
-           dvec3(-std::numeric_limits<double>::infinity())};
-  for (const glm::vec3& p : m.positions) {
-    e.lo = glm::min(e.lo, dvec3(p));
-    e.hi = glm::max(e.hi, dvec3(p));
-  }
-  return e;
-}
-
-} // namespace
-
 std::vector<glm::dvec4> peelPlanes(const Phantom& ph, PhantomObject object,
                                    const PhantomPose& pose) {
   std::vector<glm::dvec4> planes;
-  const Extent e = extentOf(ph[object]);
+  const Bounds e = boundsOf(ph[object]);
   const double f = std::clamp(pose.peel[static_cast<size_t>(object)], 0.0, 1.0);
   if (f > 0.0) // keep y >= cut: peeled from the feet end
     planes.push_back({0.0, 1.0, 0.0, -(e.lo.y + f * (e.hi.y - e.lo.y))});
   if ((object == PhantomObject::Linen || object == PhantomObject::Skin) && pose.lateral > 0.0) {
-    const Extent linen = extentOf(ph[PhantomObject::Linen]);
+    const Bounds linen = boundsOf(ph[PhantomObject::Linen]);
     const double l = std::clamp(pose.lateral, 0.0, 1.0);
     planes.push_back({1.0, 0.0, 0.0, -(linen.lo.x + l * (linen.hi.x - linen.lo.x))});
   }
@@ -289,21 +272,13 @@ std::vector<glm::dvec4> peelPlanes(const Phantom& ph, PhantomObject object,
 }
 
 glm::dmat4 placePhantom(const Phantom& ph, const projection::Viewing& w, double turntableDeg) {
-  const Extent e = extentOf(ph[PhantomObject::Linen]);
-  const dvec3 anchor(0.5 * (e.lo.x + e.hi.x), 0.5 * (e.lo.y + e.hi.y), e.hi.z);
-  const dvec3 target = w.C - 0.005 * w.height * w.n;
-  glm::dmat4 place(1.0);
-  place[0] = glm::dvec4(w.h, 0.0);
-  place[1] = glm::dvec4(w.u, 0.0);
-  place[2] = glm::dvec4(w.n, 0.0);
-  place[3] = glm::dvec4(target - (anchor.x * w.h + anchor.y * w.u + anchor.z * w.n), 1.0);
-  return turntable(w, turntableDeg) * place;
+  return turntable(w, turntableDeg) * lieUnderWindow(w, 1.0, boundsOf(ph[PhantomObject::Linen]));
 }
 
 glm::dmat4 popupTransform(const Phantom& ph, PhantomObject object, double t) {
   t = std::clamp(t, 0.0, 1.0);
-  const Extent e = extentOf(ph[object]);
-  const Extent linen = extentOf(ph[PhantomObject::Linen]);
+  const Bounds e = boundsOf(ph[object]);
+  const Bounds linen = boundsOf(ph[PhantomObject::Linen]);
   const dvec3 centre = 0.5 * (e.lo + e.hi);
   const double scale = 1.0 + 0.5 * t;
   // After scaling about the centre the top is at centre.z + scale (hi.z - centre.z); lift

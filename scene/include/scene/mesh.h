@@ -52,4 +52,14 @@ Mesh icosphere(int subdivisions);
 // the table top. Returns worldFromObject.
 glm::dmat4 placeOnWindow(const Mesh& mesh, const projection::Viewing& window);
 
+// The axis-aligned bounding box of a mesh's positions.
+struct Bounds {
+  glm::dvec3 lo, hi;
+};
+Bounds boundsOf(const Mesh& mesh);
+
+// The common part of the placement rules: object x, y, z along h, u, n, scaled by
+// `scale`, the top centre of `box` 0.5 % of the window height under the window centre.
+glm::dmat4 lieUnderWindow(const projection::Viewing& window, double scale, const Bounds& box);
+
 } // namespace scene
