@@ -12,6 +12,7 @@ add_library(scene
   src/phantom.cpp
   src/scene_file.cpp
   src/instance.cpp
+  src/frame.cpp
   src/image_io.cpp)
 target_include_directories(scene PUBLIC include)
 target_link_libraries(scene

@@ -4,14 +4,15 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <rtb/outputs.h>
 #include <rtb/render.h>
 
 #include <projection/errors.h>
 #include <projection/site.h>
 #include <raster/pipeline.h>
 #include <raster/resolve.h>
+#include <scene/frame.h>
 #include <scene/image_io.h>
-#include <scene/instance.h>
 #include <scene/mesh.h>
 #include <scene/phantom.h>
 #include <scene/scene_file.h>
@@ -29,32 +30,6 @@ ordered_json rows(const glm::dmat4& m) {
   return j;
 }
 
-// Writes every output under a temporary name first and renames them all at the end,
-// so that a failure leaves nothing behind.
-class Outputs {
-public:
-  explicit Outputs(fs::path dir) : dir_(std::move(dir)) {}
-  ~Outputs() {
-    std::error_code ec;
-    for (const auto& [tmp, final] : files_)
-      fs::remove(tmp, ec);
-  }
-  std::string temp(const std::string& name) {
-    const fs::path tmp = dir_ / (".rtb-tmp-" + name);
-    files_.emplace_back(tmp, dir_ / name);
-    return tmp.string();
-  }
-  void commit() {
-    for (const auto& [tmp, final] : files_)
-      fs::rename(tmp, final);
-    files_.clear();
-  }
-
-private:
-  fs::path dir_;
-  std::vector<std::pair<fs::path, fs::path>> files_;
-};
-
 } // namespace
 
 RenderResult runRender(const RenderRequest& req) {
@@ -67,76 +42,26 @@ RenderResult runRender(const RenderRequest& req) {
   const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
   const projection::Site site =
       siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);
-  const projection::SiteProjection sp = projection::projectSite(site);
-  const projection::Viewing& v = sp.viewing;
-  const scene::SceneInstance inst = scene::instantiate(sc, v);
-  int width = req.width, height = req.height;
-  if (width == 0) {
-    width = sp.projector ? sp.projector->parameters().resolution.x : 1024;
-    height = sp.projector ? sp.projector->parameters().resolution.y : 768;
-  }
+  const scene::FrameSpec frame = scene::describeFrame(sc, site, req.width, req.height);
+  const int width = frame.width, height = frame.height;
+  const projection::SiteProjection& sp = frame.site;
+  const std::vector<raster::DrawCall> draws = scene::drawCalls(frame);
 
-  // The window itself (the table top), drawn first as a dark background that writes no
-  // depth, so that the pre-warped outline of the window shows and everything seen
-  // through the window covers it; 1 mm under its plane.
-  const glm::dvec3 below = -0.001 * v.n;
-  scene::Mesh table;
-  table.positions = {glm::vec3(v.C1 + below), glm::vec3(v.C2 + below),
-                     glm::vec3(v.C2 + v.C3 - v.C1 + below), glm::vec3(v.C3 + below)};
-  table.indices = {0, 1, 2, 0, 2, 3};
-  std::vector<scene::DrawItem> items;
-  items.push_back({"window (the table top: background, no depth write)",
-                   &table,
-                   nullptr,
-                   glm::dmat4(1.0),
-                   glm::vec4(0.22f, 0.24f, 0.28f, 1.0f),
-                   false,
-                   {}});
-  items.insert(items.end(), inst.items.begin(), inst.items.end());
-  const std::vector<uint32_t> woven = scene::wovenTexture();
-  const raster::Texture linenTexture = raster::Texture::fromRgba8(256, 256, woven, true);
-
-  // A light above the table, towards the viewer's side, in world space.
-  const glm::dvec3 lightWorld = glm::normalize(0.2 * v.h - 0.4 * v.u + v.n);
-  std::vector<raster::DrawCall> draws;
   ordered_json meshesJson = ordered_json::array();
   ordered_json planesJson = ordered_json::array();
-  uint32_t base = 0;
-  for (const scene::DrawItem& it : items) {
-    const bool background = &it == &items.front();
-    raster::DrawCall d;
-    d.positions = it.mesh->positions;
-    d.normals = it.mesh->normals;
-    d.indices = it.mesh->indices;
-    if (it.uvs)
-      d.uvs = *it.uvs;
-    d.clipFromObject = sp.clipFromWorld * it.worldFromObject;
-    d.eyeFromObject = v.viewFromWorld * it.worldFromObject;
-    // The planes are the object's: given under its modelview, GL style.
-    for (size_t k = 0; k < it.planes.size() && k < raster::kMaxClipPlanes; ++k) {
-      const glm::dvec4 eye = raster::specifyClipPlane(it.planes[k], d.eyeFromObject);
-      d.clipPlanes[k] = eye;
-      d.clipPlaneMask |= 1u << k;
-      planesJson.push_back({{"mesh", it.name}, {"eye_plane", {eye.x, eye.y, eye.z, eye.w}}});
-    }
-    d.state.shading = background ? raster::Shading::Flat
-                      : it.woven ? raster::Shading::Textured
-                                 : raster::Shading::Lambert;
-    d.state.color = it.color;
-    d.state.depthWrite = !background;
-    d.state.texture = &linenTexture;
-    // Objects are only translated, rotated about n and uniformly scaled: the light's
-    // object-space direction is the inverse rotation of the world one.
-    d.state.lightDirection =
-        glm::vec3(glm::normalize(glm::transpose(glm::dmat3(it.worldFromObject)) * lightWorld));
-    d.primitiveBase = base;
+  for (size_t i = 0; i < frame.items.size(); ++i) {
+    const scene::FrameItem& it = frame.items[i];
+    const raster::DrawCall& d = draws[i];
+    for (size_t k = 0; k < raster::kMaxClipPlanes; ++k)
+      if (d.clipPlaneMask & (1u << k)) {
+        const glm::dvec4& eye = d.clipPlanes[k];
+        planesJson.push_back({{"mesh", it.name}, {"eye_plane", {eye.x, eye.y, eye.z, eye.w}}});
+      }
     const uint64_t n = it.mesh->triangles();
     meshesJson.push_back({{"name", it.name},
-                          {"primitive_ids", {base, base + n - 1}},
+                          {"primitive_ids", {it.primitiveBase, it.primitiveBase + n - 1}},
                           {"world_from_object", rows(it.worldFromObject)},
                           {"clip_from_object", rows(d.clipFromObject)}});
-    base += static_cast<uint32_t>(n);
-    draws.push_back(d);
   }
 
   raster::Framebuffer fb(width, height);
@@ -173,10 +98,7 @@ RenderResult runRender(const RenderRequest& req) {
              {"resolve", resolveMs},
              {"total", stats.ms.total() + resolveMs}};
 
-  std::error_code ec;
-  fs::create_directories(req.outDir, ec);
-  if (ec || !fs::is_directory(req.outDir))
-    throw projection::InputError(req.outDir, 0, "", "cannot create the output directory");
+  makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);
   try {
     scene::writeRgba8(out.temp("color.png"), width, height, color);

@@ -1,0 +1,67 @@
+// One frame to draw: a scene instanced in a site at an image size, with its light and the
+// table top. What `rtb render` draws and what the oracles of reference/ draw. Everything
+// here comes from the scene and the projection library's public values; each renderer
+// builds its own transforms and planes from it, so that no renderer sees another's
+// intermediate results.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include <projection/site.h>
+#include <raster/draw.h>
+#include <scene/instance.h>
+#include <scene/scene_file.h>
+
+namespace scene {
+
+struct FrameItem {
+  std::string name;
+  const Mesh* mesh = nullptr;
+  const std::vector<glm::vec2>* uvs = nullptr; // texture coordinates (textured items)
+  glm::dmat4 worldFromObject{1.0};
+  glm::vec4 color{1.0f};
+  raster::Shading shading = raster::Shading::Lambert; // Flat, Lambert or Textured
+  // Drawn before everything else and writing no depth, so that whatever is drawn later
+  // covers it: the table top. At most one background item, the first.
+  bool background = false;
+  std::vector<glm::dvec4> planes;  // user clip planes in the object's frame, keep dot >= 0
+  glm::dvec3 lightObject{0, 0, 1}; // unit, towards the light, in the object's frame
+  uint32_t primitiveBase = 0;      // primitive id of the item's first triangle
+};
+
+struct FrameSpec {
+  projection::SiteProjection site;
+  std::string sceneFile;
+  int width = 0, height = 0;
+  float ambient = 0.2f;
+  glm::dvec3 lightWorld{0, 0, 1}; // unit, towards the light
+  std::vector<FrameItem> items;   // in drawing order
+  // What the items point into.
+  std::shared_ptr<const SceneInstance> instance;
+  std::shared_ptr<const Mesh> table;
+  std::shared_ptr<const raster::Texture> texture; // of the Textured items (the woven linen)
+
+  uint32_t primitives() const; // the number of triangles of all items
+  // The item whose primitive ids hold `prim`, or nullptr.
+  const FrameItem* itemOf(uint32_t prim) const;
+};
+
+// The frame of `scene` in `site`; width 0 takes the projector's resolution (1024 x 768
+// without a projector). The table top is the first item: the window, 1 mm under its
+// plane, dark, a background. Throws projection::InputError for what cannot be drawn.
+FrameSpec describeFrame(const Scene& scene, const projection::Site& site, int width = 0,
+                        int height = 0);
+
+// The same frame in another site with the same window (another eye, another keystone):
+// the meshes stay where they are.
+FrameSpec withSite(const FrameSpec& frame, const projection::Site& site);
+
+// Our rasteriser's draw calls for the frame: clipFromObject = keystone * frustum * T *
+// model, planes given GL-style under the modelview T * model.
+std::vector<raster::DrawCall> drawCalls(const FrameSpec& frame);
+
+} // namespace scene

@@ -1,0 +1,123 @@
+#include <stdexcept>
+
+#include <scene/frame.h>
+
+namespace scene {
+
+uint32_t FrameSpec::primitives() const {
+  uint64_t n = 0;
+  for (const FrameItem& it : items)
+    n += it.mesh->triangles();
+  return static_cast<uint32_t>(n);
+}
+
+const FrameItem* FrameSpec::itemOf(uint32_t prim) const {
+  for (const FrameItem& it : items)
+    if (prim >= it.primitiveBase && prim - it.primitiveBase < it.mesh->triangles())
+      return &it;
+  return nullptr;
+}
+
+namespace {
+
+// The light and the per-object light directions: a light above the table, towards the
+// viewer's side. Objects are only translated, rotated about n and uniformly scaled, so
+// the object-space direction is the inverse rotation of the world one.
+void light(FrameSpec& f) {
+  const projection::Viewing& v = f.site.viewing;
+  f.lightWorld = glm::normalize(0.2 * v.h - 0.4 * v.u + v.n);
+  for (FrameItem& it : f.items)
+    it.lightObject = glm::normalize(glm::transpose(glm::dmat3(it.worldFromObject)) * f.lightWorld);
+}
+
+} // namespace
+
+FrameSpec describeFrame(const Scene& sc, const projection::Site& site, int width, int height) {
+  FrameSpec f;
+  f.site = projection::projectSite(site);
+  f.sceneFile = sc.file;
+  const projection::Viewing& v = f.site.viewing;
+  f.instance = std::make_shared<const SceneInstance>(instantiate(sc, v));
+  f.width = width, f.height = height;
+  if (f.width == 0) {
+    f.width = f.site.projector ? f.site.projector->parameters().resolution.x : 1024;
+    f.height = f.site.projector ? f.site.projector->parameters().resolution.y : 768;
+  }
+
+  // The window itself (the table top), 1 mm under its plane, so that the pre-warped
+  // outline of the window shows and everything seen through the window covers it.
+  const glm::dvec3 below = -0.001 * v.n;
+  auto table = std::make_shared<Mesh>();
+  table->positions = {glm::vec3(v.C1 + below), glm::vec3(v.C2 + below),
+                      glm::vec3(v.C2 + v.C3 - v.C1 + below), glm::vec3(v.C3 + below)};
+  table->indices = {0, 1, 2, 0, 2, 3};
+  f.table = table;
+  f.texture = std::make_shared<const raster::Texture>(
+      raster::Texture::fromRgba8(256, 256, wovenTexture(), true));
+
+  FrameItem top;
+  top.name = "window (the table top: background, no depth write)";
+  top.mesh = f.table.get();
+  top.color = glm::vec4(0.22f, 0.24f, 0.28f, 1.0f);
+  top.shading = raster::Shading::Flat;
+  top.background = true;
+  f.items.push_back(top);
+  for (const DrawItem& d : f.instance->items) {
+    FrameItem it;
+    it.name = d.name;
+    it.mesh = d.mesh;
+    it.uvs = d.uvs;
+    it.worldFromObject = d.worldFromObject;
+    it.color = d.color;
+    it.shading = d.woven ? raster::Shading::Textured : raster::Shading::Lambert;
+    it.planes = d.planes;
+    f.items.push_back(std::move(it));
+  }
+  uint32_t base = 0;
+  for (FrameItem& it : f.items) {
+    it.primitiveBase = base;
+    base += static_cast<uint32_t>(it.mesh->triangles());
+  }
+  light(f);
+  return f;
+}
+
+FrameSpec withSite(const FrameSpec& frame, const projection::Site& site) {
+  FrameSpec f = frame;
+  f.site = projection::projectSite(site);
+  const projection::Viewing &a = frame.site.viewing, &b = f.site.viewing;
+  if (a.C != b.C || a.n != b.n || a.u != b.u || a.width != b.width || a.height != b.height)
+    throw std::invalid_argument("scene::withSite: the site has another window");
+  light(f);
+  return f;
+}
+
+std::vector<raster::DrawCall> drawCalls(const FrameSpec& f) {
+  const projection::SiteProjection& sp = f.site;
+  std::vector<raster::DrawCall> draws;
+  for (const FrameItem& it : f.items) {
+    raster::DrawCall d;
+    d.positions = it.mesh->positions;
+    d.normals = it.mesh->normals;
+    d.indices = it.mesh->indices;
+    if (it.uvs)
+      d.uvs = *it.uvs;
+    d.clipFromObject = sp.clipFromWorld * it.worldFromObject;
+    d.eyeFromObject = sp.viewing.viewFromWorld * it.worldFromObject;
+    for (size_t k = 0; k < it.planes.size() && k < raster::kMaxClipPlanes; ++k) {
+      d.clipPlanes[k] = raster::specifyClipPlane(it.planes[k], d.eyeFromObject);
+      d.clipPlaneMask |= 1u << k;
+    }
+    d.state.shading = it.shading;
+    d.state.color = it.color;
+    d.state.depthWrite = !it.background;
+    d.state.texture = f.texture.get();
+    d.state.lightDirection = glm::vec3(it.lightObject);
+    d.state.ambient = f.ambient;
+    d.primitiveBase = it.primitiveBase;
+    draws.push_back(d);
+  }
+  return draws;
+}
+
+} // namespace scene
