@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(projection)
 add_subdirectory(raster)
 add_subdirectory(scene)
+add_subdirectory(reference)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

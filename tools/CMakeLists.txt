@@ -1,10 +1,11 @@
 # rtb: the testbed's command-line program (sub-commands in rtb/, one file each).
 add_library(rtb_commands STATIC
   rtb/explain.cpp
-  rtb/render.cpp)
+  rtb/render.cpp
+  rtb/crosscheck.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
-  PUBLIC projection raster scene nlohmann_json::nlohmann_json
+  PUBLIC projection raster scene reference nlohmann_json::nlohmann_json
   PRIVATE rtb_options fmt::fmt)
 
 add_executable(rtb rtb/main.cpp)

@@ -1,7 +1,8 @@
 // rtb: the software rasteriser research testbed's command line.
 //
-// Exit codes: 0 success; 2 bad input (one line on stderr naming the file, the field
-// or line, and what is wrong; nothing written to stdout or to files).
+// Exit codes: 0 success; 1 a check failed (rtb crosscheck) or an oracle could not run;
+// 2 bad input (one line on stderr naming the file, the field or line, and what is wrong;
+// nothing written to stdout or to files).
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <rtb/crosscheck.h>
 #include <rtb/explain.h>
 #include <rtb/render.h>
 
@@ -90,6 +92,29 @@ int main(int argc, char** argv) {
                    "scene's, 124355)")
       ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
 
+  rtb::CrosscheckRequest cross;
+  std::string crossSize, crossIsa = "best", against = "embree,gl", driver = "llvmpipe";
+  bool crossJson = false;
+  CLI::App* crossCmd = app.add_subcommand(
+      "crosscheck", "Render with ours, Embree and OpenGL and compare them (docs/crosscheck.md)");
+  crossCmd->add_option("--site", cross.site,
+                       "Site file (TOML); default: the scene's, else the built-in default");
+  crossCmd->add_option("--mesh", cross.mesh, "Mesh file (OBJ, OFF, PLY, STL)");
+  crossCmd->add_option("--scene", cross.scene,
+                       "Scene file (TOML); default: the built-in default scene");
+  crossCmd->add_option("--against", against, "Oracles, comma separated: embree, gl (default both)");
+  crossCmd->add_option("--gl-driver", driver, "Mesa driver for gl: llvmpipe (default) or softpipe");
+  crossCmd->add_option("--out", cross.outDir, "Output directory (default: out/crosscheck)");
+  crossCmd->add_option("--size", crossSize, "Image size WxH (default: the projector's)");
+  crossCmd->add_option("--isa", crossIsa, "Our rasteriser's ISA (default best)");
+  crossCmd->add_option("--threads", cross.threads, "Our rasteriser's threads (default all)")
+      ->check(CLI::NonNegativeNumber);
+  crossCmd
+      ->add_option("--triangles", cross.phantomTriangles,
+                   "Generate the phantom with about this many triangles")
+      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
+  crossCmd->add_flag("--json", crossJson, "Print crosscheck.json on standard output");
+
   std::string textureOut = "linen.png";
   int textureSize = 256;
   CLI::App* textureCmd =
@@ -118,6 +143,43 @@ int main(int argc, char** argv) {
         parseSize(size, render.width, render.height);
       const rtb::RenderResult r = rtb::runRender(render);
       std::cout << r.summary << "\n";
+    }
+    if (crossCmd->parsed()) {
+      if (!cross.scene.empty() && !cross.mesh.empty())
+        throw UsageError("--scene and --mesh: give one of them");
+      cross.isa = parseIsaOption(crossIsa);
+      if (!crossSize.empty())
+        parseSize(crossSize, cross.width, cross.height);
+      cross.embree = cross.gl = false;
+      for (size_t start = 0; start <= against.size();) {
+        const size_t end = std::min(against.find(',', start), against.size());
+        const std::string name = against.substr(start, end - start);
+        if (name == "embree")
+          cross.embree = true;
+        else if (name == "gl")
+          cross.gl = true;
+        else
+          throw UsageError("--against " + against + ": unknown oracle '" + name +
+                           "' (expected embree, gl or both)");
+        start = end + 1;
+      }
+      if (driver == "llvmpipe" || driver == "softpipe")
+        cross.glDriver =
+            driver == "llvmpipe" ? reference::GlDriver::Llvmpipe : reference::GlDriver::Softpipe;
+      else
+        throw UsageError("--gl-driver " + driver + ": expected llvmpipe or softpipe");
+      rtb::CrosscheckResult r;
+      try {
+        r = rtb::runCrosscheck(cross);
+      } catch (const projection::InputError&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        std::cerr << "rtb crosscheck: " << e.what() << "\n";
+        return 1;
+      }
+      std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
+      if (!r.ok)
+        return 1;
     }
     if (textureCmd->parsed()) {
       const std::vector<uint32_t> t = scene::wovenTexture(textureSize);

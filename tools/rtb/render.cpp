@@ -32,17 +32,24 @@ ordered_json rows(const glm::dmat4& m) {
 
 } // namespace
 
-RenderResult runRender(const RenderRequest& req) {
-  // Everything that can be wrong with the input is found before anything is written.
-  scene::Scene sc = !req.scene.empty()  ? scene::loadScene(req.scene)
-                    : !req.mesh.empty() ? scene::meshScene(req.mesh)
-                                        : scene::defaultScene();
-  if (req.phantomTriangles > 0)
-    sc.phantomTriangles = req.phantomTriangles;
-  const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
+scene::FrameSpec describeInputs(const std::string& sitePath, const std::string& mesh,
+                                const std::string& sceneFile, uint64_t phantomTriangles,
+                                int width, int height) {
+  scene::Scene sc = !sceneFile.empty() ? scene::loadScene(sceneFile)
+                    : !mesh.empty()    ? scene::meshScene(mesh)
+                                       : scene::defaultScene();
+  if (phantomTriangles > 0)
+    sc.phantomTriangles = phantomTriangles;
+  const std::string siteFile = !sitePath.empty() ? sitePath : sc.resolve(sc.site);
   const projection::Site site =
       siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);
-  const scene::FrameSpec frame = scene::describeFrame(sc, site, req.width, req.height);
+  return scene::describeFrame(sc, site, width, height);
+}
+
+RenderResult runRender(const RenderRequest& req) {
+  // Everything that can be wrong with the input is found before anything is written.
+  const scene::FrameSpec frame = describeInputs(req.site, req.mesh, req.scene,
+                                                req.phantomTriangles, req.width, req.height);
   const int width = frame.width, height = frame.height;
   const projection::SiteProjection& sp = frame.site;
   const std::vector<raster::DrawCall> draws = scene::drawCalls(frame);
@@ -76,8 +83,8 @@ RenderResult runRender(const RenderRequest& req) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   ordered_json j;
-  j["site"] = site.file;
-  j["scene"] = sc.file;
+  j["site"] = sp.site.file;
+  j["scene"] = frame.sceneFile;
   j["size"] = {width, height};
   j["isa"] = std::string(raster::toString(stats.isa));
   j["threads"] = stats.threads;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include <raster/isa.h>
+#include <scene/frame.h>
 
 namespace rtb {
 
@@ -23,6 +24,13 @@ struct RenderResult {
   std::string outDir;
   std::string summary; // one line for the terminal
 };
+
+// The frame that the inputs describe: the scene file, else the mesh file alone, else the
+// built-in default scene; the site given, else the scene's, else the built-in default.
+// Throws projection::InputError for bad input.
+scene::FrameSpec describeInputs(const std::string& site, const std::string& mesh,
+                                const std::string& sceneFile, uint64_t phantomTriangles,
+                                int width, int height);
 
 // Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.
 // Throws projection::InputError for bad input (then nothing is written).

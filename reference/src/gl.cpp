@@ -1,0 +1,373 @@
+#include <cstdlib>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <fmt/format.h>
+
+#include <reference/gl.h>
+
+namespace reference {
+
+std::string_view toString(GlDriver d) { return d == GlDriver::Llvmpipe ? "llvmpipe" : "softpipe"; }
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error("OpenGL oracle: " + what);
+}
+
+const char* kVertexShader = R"(#version 150 compatibility
+in vec3 position;
+in vec3 normal;
+in vec2 uv;
+out vec3 vNormal;
+out vec2 vUv;
+void main() {
+  gl_Position = gl_ModelViewProjectionMatrix * vec4(position, 1.0);
+  gl_ClipVertex = gl_ModelViewMatrix * vec4(position, 1.0);
+  vNormal = normal;
+  vUv = uv;
+}
+)";
+
+// mode: 0 flat, 1 Lambert, 2 textured (times Lambert when there are normals), 3 ids.
+const char* kFragmentShader = R"(#version 150 compatibility
+uniform int mode;
+uniform bool hasNormals;
+uniform vec4 color;
+uniform vec3 light;
+uniform float ambient;
+uniform sampler2D tex;
+uniform uint base;
+in vec3 vNormal;
+in vec2 vUv;
+out vec4 fragColor;
+void main() {
+  if (mode == 3) {
+    uint id = base + uint(gl_PrimitiveID);
+    fragColor = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u),
+                     float(id >> 24)) / 255.0;
+    return;
+  }
+  vec4 c = color;
+  if (mode == 2)
+    c = texture(tex, vUv) * color;
+  if (mode >= 1 && hasNormals) {
+    float len2 = dot(vNormal, vNormal);
+    float cosine = len2 > 0.0 ? dot(vNormal, light) / sqrt(len2) : 0.0;
+    c.rgb *= ambient + (1.0 - ambient) * max(cosine, 0.0);
+  }
+  fragColor = c;
+}
+)";
+
+class Context {
+public:
+  explicit Context(GlDriver driver) : driver_(driver) {
+    // Mesa picks the gallium driver when the display is initialised.
+    setenv("GALLIUM_DRIVER", std::string(toString(driver)).c_str(), 1);
+    auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    if (!getPlatformDisplay)
+      fail("no EGL device can be created: eglGetPlatformDisplayEXT is missing (is libegl-mesa0 "
+           "installed?)");
+    display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLint major = 0, minor = 0;
+    if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
+      fail(fmt::format("no EGL device can be created (surfaceless Mesa platform, EGL error "
+                       "0x{:x}; are libegl-mesa0 and libgl1-mesa-dri installed?)",
+                       eglGetError()));
+    if (!eglBindAPI(EGL_OPENGL_API))
+      fail("EGL cannot bind the desktop OpenGL API");
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE,
+                                    EGL_PBUFFER_BIT,
+                                    EGL_RENDERABLE_TYPE,
+                                    EGL_OPENGL_BIT,
+                                    EGL_RED_SIZE,
+                                    8,
+                                    EGL_GREEN_SIZE,
+                                    8,
+                                    EGL_BLUE_SIZE,
+                                    8,
+                                    EGL_ALPHA_SIZE,
+                                    8,
+                                    EGL_NONE};
+    EGLConfig config = nullptr;
+    EGLint count = 0;
+    if (!eglChooseConfig(display_, configAttribs, &config, 1, &count) || count < 1)
+      fail("EGL has no RGBA8 pbuffer configuration for desktop OpenGL");
+    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                     3,
+                                     EGL_CONTEXT_MINOR_VERSION,
+                                     2,
+                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                     EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
+                                     EGL_NONE};
+    context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, contextAttribs);
+    if (context_ == EGL_NO_CONTEXT)
+      fail(fmt::format("EGL cannot create a compatibility-profile OpenGL 3.2 context (EGL error "
+                       "0x{:x})",
+                       eglGetError()));
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+      fail("EGL cannot make the context current without a surface");
+    info_.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    info_.version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    program_ = link();
+  }
+  ~Context() {
+    glDeleteProgram(program_);
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(display_, context_);
+    eglTerminate(display_);
+  }
+  GlDriver driver() const { return driver_; }
+  const GlInfo& info() const { return info_; }
+  GLuint program() const { return program_; }
+  void makeCurrent() {
+    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+      fail("EGL cannot make the context current");
+  }
+
+private:
+  static GLuint compile(GLenum type, const char* src) {
+    const GLuint s = glCreateShader(type);
+    glShaderSource(s, 1, &src, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      glGetShaderInfoLog(s, sizeof log, nullptr, log);
+      fail(fmt::format("shader does not compile: {}", log));
+    }
+    return s;
+  }
+  static GLuint link() {
+    const GLuint p = glCreateProgram();
+    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    glAttachShader(p, vs);
+    glAttachShader(p, fs);
+    glBindAttribLocation(p, 0, "position");
+    glBindAttribLocation(p, 1, "normal");
+    glBindAttribLocation(p, 2, "uv");
+    glBindFragDataLocation(p, 0, "fragColor");
+    glLinkProgram(p);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      glGetProgramInfoLog(p, sizeof log, nullptr, log);
+      fail(fmt::format("program does not link: {}", log));
+    }
+    return p;
+  }
+
+  GlDriver driver_;
+  EGLDisplay display_ = EGL_NO_DISPLAY;
+  EGLContext context_ = EGL_NO_CONTEXT;
+  GlInfo info_;
+  GLuint program_ = 0;
+};
+
+std::mutex contextMutex;
+std::unique_ptr<Context> current;
+
+Context& contextFor(GlDriver driver) {
+  if (current && current->driver() != driver)
+    current.reset();
+  if (!current)
+    current = std::make_unique<Context>(driver);
+  current->makeCurrent();
+  return *current;
+}
+
+void checkGl(const char* what) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR)
+    fail(fmt::format("{}: GL error 0x{:x}", what, e));
+}
+
+// The GL objects of one frame, deleted on the way out.
+struct FrameObjects {
+  GLuint fbo = 0, colorRb = 0, depthRb = 0, texture = 0;
+  std::vector<GLuint> buffers;
+  ~FrameObjects() {
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &colorRb);
+    glDeleteRenderbuffers(1, &depthRb);
+    glDeleteTextures(1, &texture);
+    if (!buffers.empty())
+      glDeleteBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
+  }
+  template <class T> GLuint upload(GLenum target, const std::vector<T>& data) {
+    GLuint b = 0;
+    glGenBuffers(1, &b);
+    buffers.push_back(b);
+    glBindBuffer(target, b);
+    glBufferData(target, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(),
+                 GL_STATIC_DRAW);
+    return b;
+  }
+};
+
+} // namespace
+
+GlInfo glInfo(GlDriver driver) {
+  std::lock_guard lock(contextMutex);
+  return contextFor(driver).info();
+}
+
+Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
+  std::lock_guard lock(contextMutex);
+  Context& ctx = contextFor(driver);
+  const int W = f.width, H = f.height;
+  FrameObjects o;
+  glGenFramebuffers(1, &o.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, o.fbo);
+  glGenRenderbuffers(1, &o.colorRb);
+  glBindRenderbuffer(GL_RENDERBUFFER, o.colorRb);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, W, H);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, o.colorRb);
+  glGenRenderbuffers(1, &o.depthRb);
+  glBindRenderbuffer(GL_RENDERBUFFER, o.depthRb);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, W, H);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, o.depthRb);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    fail(fmt::format("a {}x{} RGBA8 + float depth framebuffer is not complete", W, H));
+  glViewport(0, 0, W, H);
+  glDepthRange(0.0, 1.0);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_DITHER);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+
+  // The texture, level by level as given.
+  const raster::Texture& tex = *f.texture;
+  glGenTextures(1, &o.texture);
+  glBindTexture(GL_TEXTURE_2D, o.texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const int levels = tex.mipmapped ? static_cast<int>(tex.levels.size()) : 1;
+  for (int k = 0; k < levels; ++k)
+    glTexImage2D(GL_TEXTURE_2D, k, GL_RGBA8, tex.levels[k].width, tex.levels[k].height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, tex.levels[k].texels.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, levels - 1);
+  const bool nearest = tex.filter == raster::TextureFilter::Nearest;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                  tex.mipmapped ? (nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_NEAREST)
+                                : (nearest ? GL_NEAREST : GL_LINEAR));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
+  const GLint wrap = tex.wrap == raster::TextureWrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+  checkGl("uploading the texture");
+
+  // Vertex buffers, once per item.
+  struct Buffers {
+    GLuint pos = 0, nrm = 0, uv = 0, idx = 0;
+  };
+  std::vector<Buffers> bufs;
+  for (const scene::FrameItem& it : f.items) {
+    Buffers b;
+    b.pos = o.upload(GL_ARRAY_BUFFER, it.mesh->positions);
+    if (!it.mesh->normals.empty())
+      b.nrm = o.upload(GL_ARRAY_BUFFER, it.mesh->normals);
+    if (it.uvs)
+      b.uv = o.upload(GL_ARRAY_BUFFER, *it.uvs);
+    b.idx = o.upload(GL_ELEMENT_ARRAY_BUFFER, it.mesh->indices);
+    bufs.push_back(b);
+  }
+  checkGl("uploading the vertex buffers");
+
+  const GLuint prog = ctx.program();
+  glUseProgram(prog);
+  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+  glUniform1i(loc("tex"), 0);
+  glUniform1f(loc("ambient"), f.ambient);
+
+  // The paper's projection set-up.
+  const projection::Viewing& v = f.site.viewing;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glMultMatrixd(&f.site.keystone.matrix[0][0]); // glm is column-major, as GL
+  glFrustum(v.nearLeft, v.nearRight, v.nearBottom, v.nearTop, v.near, v.far);
+  checkGl("setting up the projection");
+
+  auto pass = [&](bool ids) {
+    glClearColor(ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    for (size_t i = 0; i < f.items.size(); ++i) {
+      const scene::FrameItem& it = f.items[i];
+      const Buffers& b = bufs[i];
+      glMatrixMode(GL_MODELVIEW);
+      glLoadIdentity();
+      glMultMatrixd(&v.viewFromWorld[0][0]);
+      glMultMatrixd(&it.worldFromObject[0][0]);
+      for (int k = 0; k < 8; ++k)
+        glDisable(GL_CLIP_PLANE0 + k);
+      for (size_t k = 0; k < it.planes.size() && k < 8; ++k) {
+        glClipPlane(GL_CLIP_PLANE0 + static_cast<GLenum>(k), &it.planes[k][0]);
+        glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
+      }
+      glDepthMask(it.background ? GL_FALSE : GL_TRUE);
+      const int mode = ids                                          ? 3
+                       : it.shading == raster::Shading::Flat        ? 0
+                       : it.shading == raster::Shading::Textured    ? 2
+                                                                    : 1;
+      glUniform1i(loc("mode"), mode);
+      glUniform1i(loc("hasNormals"), b.nrm != 0);
+      glUniform4f(loc("color"), it.color.r, it.color.g, it.color.b, it.color.a);
+      const glm::vec3 l = glm::normalize(glm::vec3(it.lightObject));
+      glUniform3f(loc("light"), l.x, l.y, l.z);
+      glUniform1ui(loc("base"), it.primitiveBase);
+      glBindBuffer(GL_ARRAY_BUFFER, b.pos);
+      glEnableVertexAttribArray(0);
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+      if (b.nrm) {
+        glBindBuffer(GL_ARRAY_BUFFER, b.nrm);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+      } else {
+        glDisableVertexAttribArray(1);
+        glVertexAttrib3f(1, 0, 0, 0);
+      }
+      if (b.uv) {
+        glBindBuffer(GL_ARRAY_BUFFER, b.uv);
+        glEnableVertexAttribArray(2);
+        glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+      } else {
+        glDisableVertexAttribArray(2);
+        glVertexAttrib2f(2, 0, 0);
+      }
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.idx);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(it.mesh->indices.size()), GL_UNSIGNED_INT,
+                     nullptr);
+    }
+    checkGl("drawing");
+  };
+
+  Image img(W, H);
+  img.renderer = ctx.info().renderer + ", " + ctx.info().version;
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  pass(false);
+  glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, img.color.data());
+  glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
+  pass(true);
+  glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, img.prim.data());
+  checkGl("reading back");
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return img;
+}
+
+} // namespace reference
