@@ -17,10 +17,11 @@ add_executable(rtb_tests
   scene/mesh_test.cpp
   scene/phantom_test.cpp
   scene/scene_file_test.cpp
+  reference/crosscheck_test.cpp
   tools/explain_test.cpp
   tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtb_tests PRIVATE projection raster scene rtb_commands rtb_options
+target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
                                         PkgConfig::OpenImageIO)
 target_compile_definitions(rtb_tests PRIVATE

@@ -36,7 +36,7 @@ void main() {
 }
 )";
 
-// mode: 0 flat, 1 Lambert, 2 textured (times Lambert when there are normals), 3 ids.
+// mode: 0 flat, 1 Lambert, 2 textured (times Lambert when there are normals).
 const char* kFragmentShader = R"(#version 150 compatibility
 uniform int mode;
 uniform bool hasNormals;
@@ -44,17 +44,10 @@ uniform vec4 color;
 uniform vec3 light;
 uniform float ambient;
 uniform sampler2D tex;
-uniform uint base;
 in vec3 vNormal;
 in vec2 vUv;
 out vec4 fragColor;
 void main() {
-  if (mode == 3) {
-    uint id = base + uint(gl_PrimitiveID);
-    fragColor = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u),
-                     float(id >> 24)) / 255.0;
-    return;
-  }
   vec4 c = color;
   if (mode == 2)
     c = texture(tex, vUv) * color;
@@ -64,6 +57,28 @@ void main() {
     c.rgb *= ambient + (1.0 - ambient) * max(cosine, 0.0);
   }
   fragColor = c;
+}
+)";
+
+// The id pass: triangles drawn unindexed, each vertex carrying its triangle's primitive id
+// as a flat attribute (gl_PrimitiveID in a fragment shader draws nothing on softpipe).
+const char* kIdVertexShader = R"(#version 150 compatibility
+in vec3 position;
+in uint id;
+flat out uint vId;
+void main() {
+  gl_Position = gl_ModelViewProjectionMatrix * vec4(position, 1.0);
+  gl_ClipVertex = gl_ModelViewMatrix * vec4(position, 1.0);
+  vId = id;
+}
+)";
+
+const char* kIdFragmentShader = R"(#version 150 compatibility
+flat in uint vId;
+out vec4 fragColor;
+void main() {
+  fragColor = vec4(float(vId & 255u), float((vId >> 8) & 255u), float((vId >> 16) & 255u),
+                   float(vId >> 24)) / 255.0;
 }
 )";
 
@@ -118,10 +133,12 @@ public:
       fail("EGL cannot make the context current without a surface");
     info_.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     info_.version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-    program_ = link();
+    program_ = link(kVertexShader, kFragmentShader);
+    idProgram_ = link(kIdVertexShader, kIdFragmentShader);
   }
   ~Context() {
     glDeleteProgram(program_);
+    glDeleteProgram(idProgram_);
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
     eglTerminate(display_);
@@ -129,6 +146,7 @@ public:
   GlDriver driver() const { return driver_; }
   const GlInfo& info() const { return info_; }
   GLuint program() const { return program_; }
+  GLuint idProgram() const { return idProgram_; }
   void makeCurrent() {
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
       fail("EGL cannot make the context current");
@@ -148,15 +166,16 @@ private:
     }
     return s;
   }
-  static GLuint link() {
+  static GLuint link(const char* vertex, const char* fragment) {
     const GLuint p = glCreateProgram();
-    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    const GLuint vs = compile(GL_VERTEX_SHADER, vertex);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment);
     glAttachShader(p, vs);
     glAttachShader(p, fs);
     glBindAttribLocation(p, 0, "position");
     glBindAttribLocation(p, 1, "normal");
     glBindAttribLocation(p, 2, "uv");
+    glBindAttribLocation(p, 3, "id");
     glBindFragDataLocation(p, 0, "fragColor");
     glLinkProgram(p);
     glDeleteShader(vs);
@@ -175,7 +194,7 @@ private:
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;
   GlInfo info_;
-  GLuint program_ = 0;
+  GLuint program_ = 0, idProgram_ = 0;
 };
 
 std::mutex contextMutex;
@@ -274,6 +293,7 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
   // Vertex buffers, once per item.
   struct Buffers {
     GLuint pos = 0, nrm = 0, uv = 0, idx = 0;
+    GLuint triPos = 0, triId = 0; // the id pass: unindexed corners and their triangle's id
   };
   std::vector<Buffers> bufs;
   for (const scene::FrameItem& it : f.items) {
@@ -284,6 +304,16 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
     if (it.uvs)
       b.uv = o.upload(GL_ARRAY_BUFFER, *it.uvs);
     b.idx = o.upload(GL_ELEMENT_ARRAY_BUFFER, it.mesh->indices);
+    std::vector<glm::vec3> corners;
+    std::vector<uint32_t> ids;
+    corners.reserve(it.mesh->indices.size());
+    ids.reserve(it.mesh->indices.size());
+    for (size_t k = 0; k < it.mesh->indices.size(); ++k) {
+      corners.push_back(it.mesh->positions[it.mesh->indices[k]]);
+      ids.push_back(it.primitiveBase + static_cast<uint32_t>(k / 3));
+    }
+    b.triPos = o.upload(GL_ARRAY_BUFFER, corners);
+    b.triId = o.upload(GL_ARRAY_BUFFER, ids);
     bufs.push_back(b);
   }
   checkGl("uploading the vertex buffers");
@@ -293,6 +323,7 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
   auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
   glUniform1i(loc("tex"), 0);
   glUniform1f(loc("ambient"), f.ambient);
+  glActiveTexture(GL_TEXTURE0);
 
   // The paper's projection set-up.
   const projection::Viewing& v = f.site.viewing;
@@ -320,16 +351,29 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
         glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
       }
       glDepthMask(it.background ? GL_FALSE : GL_TRUE);
-      const int mode = ids                                          ? 3
-                       : it.shading == raster::Shading::Flat        ? 0
-                       : it.shading == raster::Shading::Textured    ? 2
-                                                                    : 1;
+      if (ids) {
+        glUseProgram(ctx.idProgram());
+        glDisableVertexAttribArray(1);
+        glDisableVertexAttribArray(2);
+        glBindBuffer(GL_ARRAY_BUFFER, b.triPos);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glBindBuffer(GL_ARRAY_BUFFER, b.triId);
+        glEnableVertexAttribArray(3);
+        glVertexAttribIPointer(3, 1, GL_UNSIGNED_INT, 0, nullptr);
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(it.mesh->indices.size()));
+        glDisableVertexAttribArray(3);
+        continue;
+      }
+      glUseProgram(prog);
+      const int mode = it.shading == raster::Shading::Flat       ? 0
+                       : it.shading == raster::Shading::Textured ? 2
+                                                                 : 1;
       glUniform1i(loc("mode"), mode);
       glUniform1i(loc("hasNormals"), b.nrm != 0);
       glUniform4f(loc("color"), it.color.r, it.color.g, it.color.b, it.color.a);
       const glm::vec3 l = glm::normalize(glm::vec3(it.lightObject));
       glUniform3f(loc("light"), l.x, l.y, l.z);
-      glUniform1ui(loc("base"), it.primitiveBase);
       glBindBuffer(GL_ARRAY_BUFFER, b.pos);
       glEnableVertexAttribArray(0);
       glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
