@@ -45,12 +45,13 @@ struct Run {
   std::string out, err;
 };
 
-// Runs the rtb program with the arguments (a shell command line), capturing its output.
-inline Run rtb(const std::string& args) {
+// Runs the rtb program with the arguments (a shell command line), capturing its output;
+// `env` (NAME=value ...) is set for it alone.
+inline Run rtb(const std::string& args, const std::string& env = "") {
   Scratch s;
-  const std::string cmd = std::string("\"") + RTB_EXECUTABLE + "\" " + args + " >\"" +
-                          (s.dir / "stdout").string() + "\" 2>\"" + (s.dir / "stderr").string() +
-                          "\"";
+  const std::string cmd = env + (env.empty() ? "" : " ") + "\"" + RTB_EXECUTABLE + "\" " + args +
+                          " >\"" + (s.dir / "stdout").string() + "\" 2>\"" +
+                          (s.dir / "stderr").string() + "\"";
   const int status = std::system(cmd.c_str());
   Run r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -8,7 +8,8 @@ namespace reference {
 
 bool Comparison::colorOk() const {
   // OpenImageIO idiff style: at most 1 % of the pixels above 1/255, none above 2/255.
-  return colorOver2 == 0 && static_cast<double>(colorOver1) <= 0.01 * static_cast<double>(colorCompared);
+  return colorOver2 == 0 &&
+         static_cast<double>(colorOver1) <= 0.01 * static_cast<double>(colorCompared);
 }
 
 bool Comparison::texturedOk() const {
@@ -125,7 +126,8 @@ std::vector<uint8_t> diffImage(const Coverage& cov, const Image& ours, const Ima
       switch (r.verdict) {
       case Verdict::Agree: {
         const uint32_t c = ours.color[i];
-        const int luma = (int(c & 0xFF) * 3 + int((c >> 8) & 0xFF) * 6 + int((c >> 16) & 0xFF)) / 10;
+        const int luma =
+            (int(c & 0xFF) * 3 + int((c >> 8) & 0xFF) * 6 + int((c >> 16) & 0xFF)) / 10;
         rgb[0] = rgb[1] = rgb[2] = static_cast<uint8_t>(luma / 3);
         break;
       }

@@ -10,7 +10,9 @@
 
 namespace reference {
 
-size_t Coverage::count(PixelClass c) const { return static_cast<size_t>(std::count(cls.begin(), cls.end(), c)); }
+size_t Coverage::count(PixelClass c) const {
+  return static_cast<size_t>(std::count(cls.begin(), cls.end(), c));
+}
 
 double depthBound(double slope, int snappingRenderers) {
   return snappingRenderers * slope / 512.0 + kDepthFloat;
@@ -229,7 +231,7 @@ Coverage classify(const scene::FrameSpec& f) {
       cov.depthSlope[i] = front.slope1[i];
     } else if (c == PixelClass::None) {
       // Only the background can be there; it writes no depth.
-      c = back.band[i] ? PixelClass::Partial
+      c = back.band[i]                          ? PixelClass::Partial
           : back.id1[i] != raster::kNoPrimitive ? PixelClass::Full
                                                 : PixelClass::None;
       if (c == PixelClass::Full)

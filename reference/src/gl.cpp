@@ -14,7 +14,9 @@
 
 namespace reference {
 
-std::string_view toString(GlDriver d) { return d == GlDriver::Llvmpipe ? "llvmpipe" : "softpipe"; }
+std::string_view toString(GlDriver d) {
+  return d == GlDriver::Llvmpipe ? "llvmpipe" : "softpipe";
+}
 
 namespace {
 
@@ -227,7 +229,8 @@ struct FrameObjects {
     if (!buffers.empty())
       glDeleteBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   }
-  template <class T> GLuint upload(GLenum target, const std::vector<T>& data) {
+  template <class T>
+  GLuint upload(GLenum target, const std::vector<T>& data) {
     GLuint b = 0;
     glGenBuffers(1, &b);
     buffers.push_back(b);

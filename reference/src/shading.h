@@ -44,7 +44,8 @@ inline glm::dvec4 sample(const raster::Texture& tex, double u, double v, double 
   const double fx0 = std::floor(x), fy0 = std::floor(y);
   const double fx = x - fx0, fy = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-  const glm::dvec4 bottom = texel(l, x0, y0, tex.wrap) * (1 - fx) + texel(l, x0 + 1, y0, tex.wrap) * fx;
+  const glm::dvec4 bottom =
+      texel(l, x0, y0, tex.wrap) * (1 - fx) + texel(l, x0 + 1, y0, tex.wrap) * fx;
   const glm::dvec4 top =
       texel(l, x0, y0 + 1, tex.wrap) * (1 - fx) + texel(l, x0 + 1, y0 + 1, tex.wrap) * fx;
   return bottom * (1 - fy) + top * fy;
@@ -52,7 +53,9 @@ inline glm::dvec4 sample(const raster::Texture& tex, double u, double v, double 
 
 // RGBA in 0..255 rounded to nearest and packed.
 inline uint32_t pack(const glm::dvec4& c) {
-  auto ch = [](double x) { return static_cast<uint32_t>(std::floor(std::clamp(x, 0.0, 255.0) + 0.5)); };
+  auto ch = [](double x) {
+    return static_cast<uint32_t>(std::floor(std::clamp(x, 0.0, 255.0) + 0.5));
+  };
   return raster::packRgba8(ch(c.r), ch(c.g), ch(c.b), ch(c.a));
 }
 

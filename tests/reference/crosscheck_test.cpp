@@ -1,15 +1,16 @@
 // The cross-checks (docs/crosscheck.md): ours against the Embree ray caster and OpenGL
 // over a matrix of scenes, eyes, keystone modes and clip planes; the rules can fail.
 #include <filesystem>
+#include <functional>
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <rtb/crosscheck.h>
 
 #include <projection/site.h>
 #include <reference/compare.h>
 #include <reference/embree.h>
 #include <reference/gl.h>
-#include <rtb/crosscheck.h>
 #include <scene/frame.h>
 #include <scene/scene_file.h>
 
@@ -53,7 +54,8 @@ void addPlanes(scene::FrameSpec& f, int n) {
     const double r = 0.5 * glm::length(hi - lo);
     for (int k = 0; k < n && it.planes.size() < raster::kMaxClipPlanes; ++k) {
       const double z = 1.0 - (2.0 * k + 1.0) / n * 0.9, a = 2.399963 * k; // golden angle
-      const glm::dvec3 nrm(std::sqrt(1 - z * z) * std::cos(a), std::sqrt(1 - z * z) * std::sin(a), z);
+      const glm::dvec3 nrm(std::sqrt(1 - z * z) * std::cos(a), std::sqrt(1 - z * z) * std::sin(a),
+                           z);
       it.planes.emplace_back(nrm, -glm::dot(nrm, c) + 0.25 * r);
     }
   }
@@ -89,12 +91,12 @@ fs::path cachedMesh(const char* file) {
 // The matrix for one scene: three eyes, three keystone modes, 0/1/2/6 added planes.
 void runMatrix(const scene::Scene& sc, const std::string& sceneName) {
   constexpr int kWidth = 512, kHeight = 384;
-  const scene::FrameSpec base =
-      scene::describeFrame(sc, siteFor(View::Oblique, projection::KeystoneMode::Exact), kWidth, kHeight);
+  const scene::FrameSpec base = scene::describeFrame(
+      sc, siteFor(View::Oblique, projection::KeystoneMode::Exact), kWidth, kHeight);
   for (View view : {View::OnAxis, View::Oblique, View::Grazing})
-    for (projection::KeystoneMode mode : {projection::KeystoneMode::None,
-                                          projection::KeystoneMode::Paper,
-                                          projection::KeystoneMode::Exact})
+    for (projection::KeystoneMode mode :
+         {projection::KeystoneMode::None, projection::KeystoneMode::Paper,
+          projection::KeystoneMode::Exact})
       for (int planes : {0, 1, 2, 6}) {
         scene::FrameSpec f = scene::withSite(base, siteFor(view, mode));
         addPlanes(f, planes);
@@ -125,5 +127,150 @@ TEST_CASE("cross-check matrix: real meshes from libcgal-demo", "[reference][matr
     const fs::path p = cachedMesh(file);
     REQUIRE(fs::exists(p)); // scripts/fetch-meshes.sh (run by test.sh) puts them there
     runMatrix(scene::meshScene(p.string()), file);
+  }
+}
+
+namespace {
+
+// Ours with altered draw calls against the oracles' unaltered frame.
+Comparison alteredOurs(const scene::FrameSpec& f, const Coverage& cov, const Image& oracle,
+                       int snapping,
+                       const std::function<void(std::vector<raster::DrawCall>&)>& alter) {
+  std::vector<raster::DrawCall> draws = scene::drawCalls(f);
+  alter(draws);
+  return compare(f, cov, renderOurs(f, draws), oracle, snapping);
+}
+
+} // namespace
+
+TEST_CASE("independence: a wrong matrix or clip plane in ours makes the cross-check fail",
+          "[reference]") {
+  const scene::FrameSpec f =
+      scene::describeFrame(scene::defaultScene(), projection::defaultSite(), 512, 384);
+  const Coverage cov = classify(f);
+  const Image embree = renderEmbree(f), gl = renderGl(f);
+  const auto none = [](std::vector<raster::DrawCall>&) {};
+  REQUIRE(alteredOurs(f, cov, embree, 1, none).ok());
+  REQUIRE(alteredOurs(f, cov, gl, 2, none).ok());
+
+  SECTION("the matrix shifted by a quarter of a pixel") {
+    glm::dmat4 shift(1.0);
+    shift[3][0] = 0.5 / f.width; // x' = x + (2 * 0.25 / W) w
+    for (const Image* oracle : {&embree, &gl}) {
+      const Comparison c = alteredOurs(f, cov, *oracle, oracle == &gl ? 2 : 1, [&](auto& draws) {
+        for (raster::DrawCall& d : draws)
+          d.clipFromObject = shift * d.clipFromObject;
+      });
+      INFO(c.oracle);
+      CHECK(c.fullMismatches > 0);
+      CHECK_FALSE(c.ok());
+    }
+  }
+  SECTION("the printed keystone instead of the site's") {
+    const glm::dmat4 printed =
+        projection::paperPrintedMatrix(f.site.keystone.paper->D, f.site.keystone.paper->alpha);
+    const Comparison c = alteredOurs(f, cov, embree, 1, [&](auto& draws) {
+      for (raster::DrawCall& d : draws)
+        d.clipFromObject = printed * glm::inverse(f.site.keystone.matrix) * d.clipFromObject;
+    });
+    CHECK(c.fullMismatches + c.noneMismatches > 1000);
+  }
+  SECTION("the linen's peel plane moved by a millimetre") {
+    const Comparison c = alteredOurs(f, cov, gl, 2, [&](auto& draws) {
+      for (raster::DrawCall& d : draws)
+        if (d.clipPlaneMask & 1u)
+          d.clipPlanes[0].w += 0.001 * glm::length(glm::dvec3(d.clipPlanes[0]));
+    });
+    CHECK(c.fullMismatches > 0);
+  }
+  SECTION("the clip planes given in the object's frame instead of under its modelview") {
+    std::vector<raster::DrawCall> draws = scene::drawCalls(f);
+    const Comparison c = alteredOurs(f, cov, embree, 1, [&](auto& ds) {
+      for (size_t i = 0; i < ds.size(); ++i)
+        for (size_t k = 0; k < f.items[i].planes.size(); ++k)
+          ds[i].clipPlanes[k] = f.items[i].planes[k];
+    });
+    CHECK(c.fullMismatches > 0);
+  }
+}
+
+TEST_CASE("the keystone matrix identity renders as no keystone, in the ray caster", "[reference]") {
+  projection::Site none = projection::defaultSite();
+  none.keystone = projection::KeystoneMode::None;
+  const scene::FrameSpec a = scene::describeFrame(scene::defaultScene(), none, 320, 240);
+  scene::FrameSpec b = scene::withSite(a, projection::defaultSite());
+  b.site.keystone.matrix = glm::dmat4(1.0); // the site's keystone replaced by identity
+  b.site.clipFromWorld = a.site.clipFromWorld;
+  const Image ia = renderEmbree(a), ib = renderEmbree(b);
+  CHECK(ia.prim == ib.prim);
+  CHECK(ia.depth == ib.depth);
+  CHECK(ia.color == ib.color);
+}
+
+TEST_CASE("the GL oracle runs on llvmpipe and softpipe in one process", "[reference]") {
+  const scene::FrameSpec f =
+      scene::describeFrame(scene::defaultScene(), projection::defaultSite(), 192, 144);
+  CHECK_THAT(glInfo(GlDriver::Llvmpipe).renderer, Catch::Contains("llvmpipe"));
+  const Coverage cov = classify(f);
+  const Image ours = renderOurs(f);
+  const Comparison lp = compare(f, cov, ours, renderGl(f, GlDriver::Llvmpipe), 2);
+  const Comparison sp = compare(f, cov, ours, renderGl(f, GlDriver::Softpipe), 2);
+  CHECK_THAT(glInfo(GlDriver::Softpipe).renderer, Catch::Contains("softpipe"));
+  INFO(lp.oracle << " / " << sp.oracle);
+  CHECK(lp.ok());
+  CHECK(sp.ok());
+  CHECK(sp.full > 1000);
+}
+
+TEST_CASE("the rules: each kind of disagreement is counted", "[reference]") {
+  const scene::FrameSpec f =
+      scene::describeFrame(scene::defaultScene(), projection::defaultSite(), 256, 192);
+  const Coverage cov = classify(f);
+  const Image ours = renderOurs(f);
+  REQUIRE(compare(f, cov, ours, ours, 1).ok());
+  // Find one FULL pixel of a Lambert item and one NONE pixel.
+  size_t full = 0, none = 0;
+  for (size_t i = 0; i < cov.cls.size(); ++i) {
+    const scene::FrameItem* it = f.itemOf(cov.prim[i]);
+    if (!full && cov.cls[i] == PixelClass::Full && it && it->shading == raster::Shading::Lambert)
+      full = i;
+    if (!none && cov.cls[i] == PixelClass::None)
+      none = i;
+  }
+  REQUIRE(full);
+  REQUIRE(none);
+  Image other = ours;
+  SECTION("a FULL pixel with another primitive") {
+    other.prim[full] ^= 1u;
+    CHECK(compare(f, cov, ours, other, 1).fullMismatches == 1);
+  }
+  SECTION("a NONE pixel drawn") {
+    other.prim[none] = 7;
+    CHECK(compare(f, cov, ours, other, 1).noneMismatches == 1);
+  }
+  SECTION("depth beyond its bound") {
+    other.depth[full] += static_cast<float>(depthBound(cov.depthSlope[full], 1) * 1.5);
+    const Comparison c = compare(f, cov, ours, other, 1);
+    CHECK(c.depthOverBound == 1);
+    CHECK_FALSE(c.ok());
+  }
+  SECTION("one pixel 3/255 off fails the colour rule") {
+    other.color[full] += 3; // red channel
+    const Comparison c = compare(f, cov, ours, other, 1);
+    CHECK(c.colorOver2 == 1);
+    CHECK_FALSE(c.colorOk());
+  }
+  SECTION("more than 1 % of pixels 2/255 off fails it too, fewer pass") {
+    const size_t limit = static_cast<size_t>(0.01 * double(cov.width * cov.height));
+    size_t changed = 0;
+    for (size_t i = 0; i < cov.cls.size() && changed <= limit + 10; ++i)
+      if (cov.cls[i] == PixelClass::None) {
+        other.color[i] += 2;
+        ++changed;
+      }
+    const Comparison c = compare(f, cov, ours, other, 1);
+    CHECK(c.colorOver1 == changed);
+    CHECK(c.colorOver2 == 0);
+    CHECK_FALSE(c.colorOk());
   }
 }

@@ -14,9 +14,9 @@ namespace {
 using nlohmann::ordered_json;
 
 std::string_view className(reference::PixelClass c) {
-  return c == reference::PixelClass::Full ? "FULL"
+  return c == reference::PixelClass::Full   ? "FULL"
          : c == reference::PixelClass::None ? "NONE"
-                                              : "PARTIAL";
+                                            : "PARTIAL";
 }
 
 ordered_json comparisonJson(const OracleResult& o) {
@@ -81,10 +81,9 @@ CrosscheckResult crosscheck(const scene::FrameSpec& frame, const CrosscheckReque
   r.summary = fmt::format(
       "rtb crosscheck: {}x{}, keystone {}, {} triangles; coverage {} FULL, {} NONE, {} PARTIAL "
       "(edge band {:.5f} px)\n",
-      frame.width, frame.height, projection::toString(frame.site.keystone.mode),
-      frame.primitives(), cov.count(reference::PixelClass::Full),
-      cov.count(reference::PixelClass::None), cov.count(reference::PixelClass::Partial),
-      reference::kEdgeBand);
+      frame.width, frame.height, projection::toString(frame.site.keystone.mode), frame.primitives(),
+      cov.count(reference::PixelClass::Full), cov.count(reference::PixelClass::None),
+      cov.count(reference::PixelClass::Partial), reference::kEdgeBand);
   for (OracleResult& o : r.oracles) {
     const int snapping = o.name == "gl" ? 2 : 1;
     o.comparison = reference::compare(frame, cov, r.ours, o.image, snapping);
@@ -135,9 +134,9 @@ CrosscheckResult runCrosscheck(const CrosscheckRequest& req) {
     for (const OracleResult& o : r.oracles) {
       scene::writeRgba8(out.temp(o.name + ".png"), frame.width, frame.height,
                         o.image.rgbaTopDown());
-      scene::writeRgba8(out.temp("diff_" + o.name + ".png"), frame.width, frame.height,
-                        reference::diffImage(r.coverage, r.ours, o.image, frame,
-                                             o.name == "gl" ? 2 : 1));
+      scene::writeRgba8(
+          out.temp("diff_" + o.name + ".png"), frame.width, frame.height,
+          reference::diffImage(r.coverage, r.ours, o.image, frame, o.name == "gl" ? 2 : 1));
     }
     std::ofstream(out.temp("crosscheck.json")) << r.report.dump(2) << "\n";
     out.commit();

@@ -33,8 +33,8 @@ enum class PixelClass : uint8_t { None, Full, Partial };
 struct Coverage {
   int width = 0, height = 0;
   std::vector<PixelClass> cls;
-  std::vector<uint32_t> prim;      // FULL: the primitive expected there
-  std::vector<double> depthSlope;  // FULL: |dz/dx| + |dz/dy| of that primitive's plane
+  std::vector<uint32_t> prim;     // FULL: the primitive expected there
+  std::vector<double> depthSlope; // FULL: |dz/dx| + |dz/dy| of that primitive's plane
   size_t count(PixelClass c) const;
 };
 
