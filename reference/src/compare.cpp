@@ -26,7 +26,7 @@ int colorError(uint32_t a, uint32_t b) {
   return m;
 }
 
-enum class Verdict { Agree, Partial, Coverage, Depth, Color };
+enum class Verdict { Agree, Partial, Coverage, Depth, Color, TexturedOver8 };
 
 struct PixelResult {
   Verdict verdict = Verdict::Agree;
@@ -57,7 +57,9 @@ PixelResult judge(const scene::FrameSpec& f, const Coverage& cov, const Image& a
   r.colorErr = colorError(a.color[i], b.color[i]);
   if (r.depthErr > r.bound)
     r.verdict = Verdict::Depth;
-  else if (r.textured ? r.colorErr > 8 : r.colorErr > 2)
+  else if (r.textured && r.colorErr > 8)
+    r.verdict = Verdict::TexturedOver8;
+  else if (!r.textured && r.colorErr > 2)
     r.verdict = Verdict::Color;
   return r;
 }
@@ -142,6 +144,9 @@ std::vector<uint8_t> diffImage(const Coverage& cov, const Image& ours, const Ima
         break;
       case Verdict::Color:
         rgb[0] = 255, rgb[1] = 0, rgb[2] = 255;
+        break;
+      case Verdict::TexturedOver8:
+        rgb[0] = 0, rgb[1] = 200, rgb[2] = 255;
         break;
       }
       uint8_t* o = &out[(static_cast<size_t>(H - 1 - y) * W + x) * 4];

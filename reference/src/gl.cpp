@@ -1,5 +1,4 @@
 #include <cstdlib>
-#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -138,13 +137,6 @@ public:
     program_ = link(kVertexShader, kFragmentShader);
     idProgram_ = link(kIdVertexShader, kIdFragmentShader);
   }
-  ~Context() {
-    glDeleteProgram(program_);
-    glDeleteProgram(idProgram_);
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(display_, context_);
-    eglTerminate(display_);
-  }
   GlDriver driver() const { return driver_; }
   const GlInfo& info() const { return info_; }
   GLuint program() const { return program_; }
@@ -200,13 +192,18 @@ private:
 };
 
 std::mutex contextMutex;
-std::unique_ptr<Context> current;
+// One context, for the life of the process: it is never torn down, because eglTerminate
+// unloads Mesa's driver, and what the driver leaves allocated could then not even be
+// attributed by the leak checker. Mesa reads GALLIUM_DRIVER once, when the display is
+// initialised, so a process renders with one driver.
+Context* current = nullptr;
 
 Context& contextFor(GlDriver driver) {
-  if (current && current->driver() != driver)
-    current.reset();
   if (!current)
-    current = std::make_unique<Context>(driver);
+    current = new Context(driver);
+  else if (current->driver() != driver)
+    fail(fmt::format("this process already renders with {}; run {} in another process",
+                     toString(current->driver()), toString(driver)));
   current->makeCurrent();
   return *current;
 }

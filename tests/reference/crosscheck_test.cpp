@@ -194,7 +194,7 @@ TEST_CASE("independence: a wrong matrix or clip plane in ours makes the cross-ch
   }
 }
 
-TEST_CASE("the keystone matrix identity renders as no keystone, in the ray caster", "[reference]") {
+TEST_CASE("the keystone matrix identity renders as no keystone in the ray caster", "[reference]") {
   projection::Site none = projection::defaultSite();
   none.keystone = projection::KeystoneMode::None;
   const scene::FrameSpec a = scene::describeFrame(scene::defaultScene(), none, 320, 240);
@@ -207,19 +207,14 @@ TEST_CASE("the keystone matrix identity renders as no keystone, in the ray caste
   CHECK(ia.color == ib.color);
 }
 
-TEST_CASE("the GL oracle runs on llvmpipe and softpipe in one process", "[reference]") {
-  const scene::FrameSpec f =
-      scene::describeFrame(scene::defaultScene(), projection::defaultSite(), 192, 144);
+TEST_CASE("the GL oracle renders with one Mesa driver per process", "[reference]") {
   CHECK_THAT(glInfo(GlDriver::Llvmpipe).renderer, Catch::Contains("llvmpipe"));
-  const Coverage cov = classify(f);
-  const Image ours = renderOurs(f);
-  const Comparison lp = compare(f, cov, ours, renderGl(f, GlDriver::Llvmpipe), 2);
-  const Comparison sp = compare(f, cov, ours, renderGl(f, GlDriver::Softpipe), 2);
-  CHECK_THAT(glInfo(GlDriver::Softpipe).renderer, Catch::Contains("softpipe"));
-  INFO(lp.oracle << " / " << sp.oracle);
-  CHECK(lp.ok());
-  CHECK(sp.ok());
-  CHECK(sp.full > 1000);
+  CHECK_THAT(glInfo(GlDriver::Llvmpipe).version, Catch::Contains("Compatibility Profile"));
+  // Mesa reads GALLIUM_DRIVER when the display is initialised: softpipe runs in a process
+  // of its own (the rtb crosscheck --gl-driver softpipe tests).
+  CHECK_THROWS_WITH(
+      glInfo(GlDriver::Softpipe),
+      Catch::Contains("already renders with llvmpipe; run softpipe in another process"));
 }
 
 TEST_CASE("the rules: each kind of disagreement is counted", "[reference]") {

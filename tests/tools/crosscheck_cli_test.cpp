@@ -43,7 +43,8 @@ TEST_CASE("rtb crosscheck with no arguments checks the default scene against bot
   CHECK_THAT(j.at("oracles").at("gl").at("gl_version").get<std::string>(), Catch::Contains("Mesa"));
 }
 
-TEST_CASE("rtb crosscheck --json, --against, --gl-driver, --mesh", "[tools][crosscheck]") {
+TEST_CASE("rtb crosscheck options: --json --against --gl-driver --mesh --size",
+          "[tools][crosscheck]") {
   Scratch s;
   const std::string out = " --out \"" + (s.dir / "cc").string() + "\"";
   const testutil::Run r = rtb("crosscheck --json --against embree --size 320x240" + out);
@@ -65,6 +66,17 @@ TEST_CASE("rtb crosscheck --json, --against, --gl-driver, --mesh", "[tools][cros
   CHECK_THAT(k.at("oracles").at("gl").at("gl_renderer").get<std::string>(),
              Catch::Contains("softpipe"));
   CHECK(k.at("oracles").at("gl").at("full").get<size_t>() > 1000);
+
+  // softpipe on the default scene.
+  const testutil::Run d =
+      rtb("crosscheck --json --against gl --gl-driver softpipe --size 192x144" + out);
+  INFO(d.err);
+  REQUIRE(d.exitCode == 0);
+  const nlohmann::json e = nlohmann::json::parse(d.out);
+  CHECK_THAT(e.at("oracles").at("gl").at("gl_renderer").get<std::string>(),
+             Catch::Contains("softpipe"));
+  CHECK(e.at("oracles").at("gl").at("ok") == true);
+  CHECK(e.at("oracles").at("gl").at("full").get<size_t>() > 1000);
 }
 
 TEST_CASE("rtb crosscheck: bad input and a missing EGL device", "[tools][crosscheck]") {

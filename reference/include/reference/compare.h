@@ -87,8 +87,8 @@ Comparison compare(const scene::FrameSpec& frame, const Coverage& coverage, cons
                    const Image& oracle, int snapping);
 
 // The diff picture (top-down RGBA): agreeing pixels as a dimmed grey of ours, PARTIAL in
-// mid grey, FULL/NONE mismatches in red, depth over its bound in yellow, colour over
-// the rule in magenta.
+// mid grey, FULL/NONE mismatches in red, depth over its bound in yellow, untextured colour
+// above 2/255 in magenta, textured colour above 8/255 (counted against its budget) in cyan.
 std::vector<uint8_t> diffImage(const Coverage& coverage, const Image& ours, const Image& oracle,
                                const scene::FrameSpec& frame, int snapping);
 

@@ -30,7 +30,8 @@ struct GlInfo {
 GlInfo glInfo(GlDriver driver = GlDriver::Llvmpipe);
 
 // Renders the frame. Throws std::runtime_error with a clear message when no EGL device or
-// context can be created, or the GL reports an error; never skips.
+// context can be created, or the GL reports an error; never skips. A process renders with
+// one driver: the first one asked for (asking for the other throws).
 Image renderGl(const scene::FrameSpec& frame, GlDriver driver = GlDriver::Llvmpipe);
 
 } // namespace reference
