@@ -5,6 +5,7 @@
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <reference/embree.h>
 
@@ -57,10 +58,12 @@ void clipFilter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-class Caster {
-public:
-  Caster(const scene::FrameSpec& f) : frame_(f) {
-    device_ = rtcNewDevice(nullptr);
+} // namespace
+
+struct EmbreeCaster::Impl {
+  Impl(const scene::FrameSpec& f, int threads) : frame_(f), threads_(threads) {
+    const std::string config = threads > 0 ? fmt::format("threads={}", threads) : "";
+    device_ = rtcNewDevice(config.c_str());
     if (!device_)
       throw std::runtime_error("Embree: rtcNewDevice failed");
     for (const scene::FrameItem& it : f.items) {
@@ -76,13 +79,13 @@ public:
     front_ = build(false);
     back_ = build(true);
   }
-  ~Caster() {
+  ~Impl() {
     rtcReleaseScene(front_);
     rtcReleaseScene(back_);
     rtcReleaseDevice(device_);
   }
-  Caster(const Caster&) = delete;
-  Caster& operator=(const Caster&) = delete;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   Image render() const;
 
@@ -118,10 +121,13 @@ private:
   }
 
   const scene::FrameSpec& frame_;
+  int threads_ = 0;
   RTCDevice device_ = nullptr;
   std::vector<Layer> layers_;
   RTCScene front_ = nullptr, back_ = nullptr;
 };
+
+namespace {
 
 // Perspective-correct barycentrics and their derivatives per pixel, in the window, for a
 // triangle of clip-space vertices c[0..2] (the 2D homogeneous form: q = M^-1 (sx, sy, 1)
@@ -145,7 +151,9 @@ BaryDerivatives baryDerivatives(const dvec4 c[3], dvec2 ndc, int W, int H) {
   return d;
 }
 
-Image Caster::render() const {
+} // namespace
+
+Image EmbreeCaster::Impl::render() const {
   const scene::FrameSpec& f = frame_;
   const projection::Viewing& v = f.site.viewing;
   const dmat4 clipFromWorld =
@@ -156,99 +164,107 @@ Image Caster::render() const {
   const int W = f.width, H = f.height;
   Image img(W, H);
   img.renderer = fmt::format("Embree {} (robust, one ray per pixel centre)", embreeVersion());
-  tbb::parallel_for(0, H, [&](int y) {
-    for (int x = 0; x < W; ++x) {
-      const dvec2 ndc(2.0 * (x + 0.5) / W - 1.0, 2.0 * (y + 0.5) / H - 1.0);
-      // The pixel's line in the clip volume: NDC z from -1 (near) to +1 (far). Under a
-      // keystone the far end may lie at or beyond infinity (w' = 0 inside the volume);
-      // the ray then runs from the near point to infinity.
-      const dvec4 a = worldFromClip * dvec4(ndc, -1.0, 1.0);
-      const dvec4 b = worldFromClip * dvec4(ndc, 1.0, 1.0);
-      const dvec4 B = worldFromClip[2]; // d/dz of the homogeneous point
-      const dvec3 org = dvec3(a) / a.w;
-      const bool finiteFar = b.w * a.w > 0;
-      // Without a finite far end: the direction in which z grows, d/dz (xyz / w) at z = -1.
-      const dvec3 dir = finiteFar ? dvec3(b) / b.w - org : (dvec3(B) * a.w - dvec3(a) * B.w);
-      const float tfar = finiteFar ? 1.0f : std::numeric_limits<float>::infinity();
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      RTCRayHit rh{};
-      auto trace = [&](RTCScene scene) {
-        rh.ray.org_x = static_cast<float>(org.x);
-        rh.ray.org_y = static_cast<float>(org.y);
-        rh.ray.org_z = static_cast<float>(org.z);
-        rh.ray.dir_x = static_cast<float>(dir.x);
-        rh.ray.dir_y = static_cast<float>(dir.y);
-        rh.ray.dir_z = static_cast<float>(dir.z);
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = tfar;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene, &ctx, &rh);
-        return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-      };
-      if (!trace(front_) && !trace(back_))
-        continue;
-      const Layer& l = layers_[rh.hit.geomID];
-      const scene::FrameItem& it = *l.item;
-      const uint32_t* tri = &it.mesh->indices[3 * static_cast<size_t>(rh.hit.primID)];
-      // The hit again, in double: the ray against the triangle's plane.
-      const dvec3 p0 = l.world[tri[0]], p1 = l.world[tri[1]], p2 = l.world[tri[2]];
-      const dvec3 e1 = p1 - p0, e2 = p2 - p0, nrm = glm::cross(e1, e2);
-      const double denom = glm::dot(nrm, dir);
-      double t = denom != 0 ? glm::dot(nrm, p0 - org) / denom : double(rh.ray.tfar);
-      const dvec3 hit = org + t * dir;
-      // Barycentrics of the hit.
-      const double n2 = glm::dot(nrm, nrm);
-      const double b1 = n2 > 0 ? glm::dot(glm::cross(hit - p0, e2), nrm) / n2 : double(rh.hit.u);
-      const double b2 = n2 > 0 ? glm::dot(glm::cross(e1, hit - p0), nrm) / n2 : double(rh.hit.v);
-      const double b0 = 1.0 - b1 - b2;
-      const size_t i = img.index(x, y);
-      img.prim[i] = it.primitiveBase + rh.hit.primID;
-      if (!it.background) {
-        const dvec4 c = clipFromWorld * dvec4(hit, 1.0);
-        img.depth[i] = static_cast<float>((c.z / c.w + 1.0) * 0.5);
-      }
-      // The shading at the hit.
-      dvec4 rgba = dvec4(it.color) * 255.0;
-      if (it.shading == raster::Shading::Textured && it.uvs) {
-        const std::vector<glm::vec2>& uv = *it.uvs;
-        const dvec2 t0(uv[tri[0]]), t1(uv[tri[1]]), t2(uv[tri[2]]);
-        const dvec2 st = b0 * t0 + b1 * t1 + b2 * t2;
-        const dmat4 clipFromObject = clipFromWorld * it.worldFromObject;
-        const std::vector<glm::vec3>& P = it.mesh->positions;
-        const dvec4 cv[3] = {clipFromObject * dvec4(dvec3(P[tri[0]]), 1.0),
-                             clipFromObject * dvec4(dvec3(P[tri[1]]), 1.0),
-                             clipFromObject * dvec4(dvec3(P[tri[2]]), 1.0)};
-        const BaryDerivatives d = baryDerivatives(cv, ndc, W, H);
-        const raster::Texture& tex = *f.texture;
-        const double Wt = tex.levels[0].width, Ht = tex.levels[0].height;
-        double rho2 = 0.0;
-        for (const dvec3& db : {d.dx, d.dy}) {
-          const double du = (db[0] * t0.x + db[1] * t1.x + db[2] * t2.x) * Wt;
-          const double dv = (db[0] * t0.y + db[1] * t1.y + db[2] * t2.y) * Ht;
-          rho2 = std::max(rho2, du * du + dv * dv);
+  tbb::task_arena arena(threads_ > 0 ? threads_ : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(0, H, [&](int y) {
+      for (int x = 0; x < W; ++x) {
+        const dvec2 ndc(2.0 * (x + 0.5) / W - 1.0, 2.0 * (y + 0.5) / H - 1.0);
+        // The pixel's line in the clip volume: NDC z from -1 (near) to +1 (far). Under a
+        // keystone the far end may lie at or beyond infinity (w' = 0 inside the volume);
+        // the ray then runs from the near point to infinity.
+        const dvec4 a = worldFromClip * dvec4(ndc, -1.0, 1.0);
+        const dvec4 b = worldFromClip * dvec4(ndc, 1.0, 1.0);
+        const dvec4 B = worldFromClip[2]; // d/dz of the homogeneous point
+        const dvec3 org = dvec3(a) / a.w;
+        const bool finiteFar = b.w * a.w > 0;
+        // Without a finite far end: the direction in which z grows, d/dz (xyz / w) at z = -1.
+        const dvec3 dir = finiteFar ? dvec3(b) / b.w - org : (dvec3(B) * a.w - dvec3(a) * B.w);
+        const float tfar = finiteFar ? 1.0f : std::numeric_limits<float>::infinity();
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh{};
+        auto trace = [&](RTCScene scene) {
+          rh.ray.org_x = static_cast<float>(org.x);
+          rh.ray.org_y = static_cast<float>(org.y);
+          rh.ray.org_z = static_cast<float>(org.z);
+          rh.ray.dir_x = static_cast<float>(dir.x);
+          rh.ray.dir_y = static_cast<float>(dir.y);
+          rh.ray.dir_z = static_cast<float>(dir.z);
+          rh.ray.tnear = 0.0f;
+          rh.ray.tfar = tfar;
+          rh.ray.mask = 0xFFFFFFFFu;
+          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(scene, &ctx, &rh);
+          return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        };
+        if (!trace(front_) && !trace(back_))
+          continue;
+        const Layer& l = layers_[rh.hit.geomID];
+        const scene::FrameItem& it = *l.item;
+        const uint32_t* tri = &it.mesh->indices[3 * static_cast<size_t>(rh.hit.primID)];
+        // The hit again, in double: the ray against the triangle's plane.
+        const dvec3 p0 = l.world[tri[0]], p1 = l.world[tri[1]], p2 = l.world[tri[2]];
+        const dvec3 e1 = p1 - p0, e2 = p2 - p0, nrm = glm::cross(e1, e2);
+        const double denom = glm::dot(nrm, dir);
+        double t = denom != 0 ? glm::dot(nrm, p0 - org) / denom : double(rh.ray.tfar);
+        const dvec3 hit = org + t * dir;
+        // Barycentrics of the hit.
+        const double n2 = glm::dot(nrm, nrm);
+        const double b1 = n2 > 0 ? glm::dot(glm::cross(hit - p0, e2), nrm) / n2 : double(rh.hit.u);
+        const double b2 = n2 > 0 ? glm::dot(glm::cross(e1, hit - p0), nrm) / n2 : double(rh.hit.v);
+        const double b0 = 1.0 - b1 - b2;
+        const size_t i = img.index(x, y);
+        img.prim[i] = it.primitiveBase + rh.hit.primID;
+        if (!it.background) {
+          const dvec4 c = clipFromWorld * dvec4(hit, 1.0);
+          img.depth[i] = static_cast<float>((c.z / c.w + 1.0) * 0.5);
         }
-        rgba *= detail::sample(tex, st.x, st.y, rho2) / 255.0;
+        // The shading at the hit.
+        dvec4 rgba = dvec4(it.color) * 255.0;
+        if (it.shading == raster::Shading::Textured && it.uvs) {
+          const std::vector<glm::vec2>& uv = *it.uvs;
+          const dvec2 t0(uv[tri[0]]), t1(uv[tri[1]]), t2(uv[tri[2]]);
+          const dvec2 st = b0 * t0 + b1 * t1 + b2 * t2;
+          const dmat4 clipFromObject = clipFromWorld * it.worldFromObject;
+          const std::vector<glm::vec3>& P = it.mesh->positions;
+          const dvec4 cv[3] = {clipFromObject * dvec4(dvec3(P[tri[0]]), 1.0),
+                               clipFromObject * dvec4(dvec3(P[tri[1]]), 1.0),
+                               clipFromObject * dvec4(dvec3(P[tri[2]]), 1.0)};
+          const BaryDerivatives d = baryDerivatives(cv, ndc, W, H);
+          const raster::Texture& tex = *f.texture;
+          const double Wt = tex.levels[0].width, Ht = tex.levels[0].height;
+          double rho2 = 0.0;
+          for (const dvec3& db : {d.dx, d.dy}) {
+            const double du = (db[0] * t0.x + db[1] * t1.x + db[2] * t2.x) * Wt;
+            const double dv = (db[0] * t0.y + db[1] * t1.y + db[2] * t2.y) * Ht;
+            rho2 = std::max(rho2, du * du + dv * dv);
+          }
+          rgba *= detail::sample(tex, st.x, st.y, rho2) / 255.0;
+        }
+        if (it.shading != raster::Shading::Flat && !it.mesh->normals.empty()) {
+          const std::vector<glm::vec3>& N = it.mesh->normals;
+          const dvec3 n = b0 * dvec3(N[tri[0]]) + b1 * dvec3(N[tri[1]]) + b2 * dvec3(N[tri[2]]);
+          const double k = detail::lambert(n, glm::normalize(it.lightObject), f.ambient);
+          rgba = dvec4(dvec3(rgba) * k, rgba.a);
+        }
+        if (f.colorWrites)
+          img.color[i] = detail::pack(rgba);
       }
-      if (it.shading != raster::Shading::Flat && !it.mesh->normals.empty()) {
-        const std::vector<glm::vec3>& N = it.mesh->normals;
-        const dvec3 n = b0 * dvec3(N[tri[0]]) + b1 * dvec3(N[tri[1]]) + b2 * dvec3(N[tri[2]]);
-        const double k = detail::lambert(n, glm::normalize(it.lightObject), f.ambient);
-        rgba = dvec4(dvec3(rgba) * k, rgba.a);
-      }
-      img.color[i] = detail::pack(rgba);
-    }
+    });
   });
   return img;
 }
 
-} // namespace
+EmbreeCaster::EmbreeCaster(const scene::FrameSpec& frame, int threads)
+    : impl_(std::make_unique<Impl>(frame, threads)) {}
+EmbreeCaster::~EmbreeCaster() = default;
+Image EmbreeCaster::render() const {
+  return impl_->render();
+}
 
 Image renderEmbree(const scene::FrameSpec& frame) {
-  const Caster caster(frame);
-  return caster.render();
+  return EmbreeCaster(frame).render();
 }
 
 } // namespace reference

@@ -245,11 +245,27 @@ GlInfo glInfo(GlDriver driver) {
   return contextFor(driver).info();
 }
 
-Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
-  std::lock_guard lock(contextMutex);
-  Context& ctx = contextFor(driver);
-  const int W = f.width, H = f.height;
+struct GlRenderer::Impl {
+  const scene::FrameSpec& f;
+  Context& ctx;
   FrameObjects o;
+  struct Buffers {
+    GLuint pos = 0, nrm = 0, uv = 0, idx = 0;
+    GLuint triPos = 0, triId = 0; // the id pass: unindexed corners and their triangle's id
+  };
+  std::vector<Buffers> bufs;
+
+  Impl(const scene::FrameSpec& frame, Context& context) : f(frame), ctx(context) {}
+  void setUp();
+  void bind() {
+    ctx.makeCurrent();
+    glBindFramebuffer(GL_FRAMEBUFFER, o.fbo);
+  }
+  void pass(bool ids);
+};
+
+void GlRenderer::Impl::setUp() {
+  const int W = f.width, H = f.height;
   glGenFramebuffers(1, &o.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, o.fbo);
   glGenRenderbuffers(1, &o.colorRb);
@@ -291,11 +307,6 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
   checkGl("uploading the texture");
 
   // Vertex buffers, once per item.
-  struct Buffers {
-    GLuint pos = 0, nrm = 0, uv = 0, idx = 0;
-    GLuint triPos = 0, triId = 0; // the id pass: unindexed corners and their triangle's id
-  };
-  std::vector<Buffers> bufs;
   for (const scene::FrameItem& it : f.items) {
     Buffers b;
     b.pos = o.upload(GL_ARRAY_BUFFER, it.mesh->positions);
@@ -320,9 +331,8 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
 
   const GLuint prog = ctx.program();
   glUseProgram(prog);
-  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
-  glUniform1i(loc("tex"), 0);
-  glUniform1f(loc("ambient"), f.ambient);
+  glUniform1i(glGetUniformLocation(prog, "tex"), 0);
+  glUniform1f(glGetUniformLocation(prog, "ambient"), f.ambient);
   glActiveTexture(GL_TEXTURE0);
 
   // The paper's projection set-up.
@@ -332,8 +342,15 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
   glMultMatrixd(&f.site.keystone.matrix[0][0]); // glm is column-major, as GL
   glFrustum(v.nearLeft, v.nearRight, v.nearBottom, v.nearTop, v.near, v.far);
   checkGl("setting up the projection");
+}
 
-  auto pass = [&](bool ids) {
+void GlRenderer::Impl::pass(bool ids) {
+  const projection::Viewing& v = f.site.viewing;
+  const GLuint prog = ctx.program();
+  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
+  glColorMask(ids || f.colorWrites, ids || f.colorWrites, ids || f.colorWrites,
+              ids || f.colorWrites);
+  {
     glClearColor(ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -398,20 +415,60 @@ Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
                      nullptr);
     }
     checkGl("drawing");
-  };
+  }
+}
 
-  Image img(W, H);
-  img.renderer = ctx.info().renderer + ", " + ctx.info().version;
+GlRenderer::GlRenderer(const scene::FrameSpec& frame, GlDriver driver) {
+  std::lock_guard lock(contextMutex);
+  impl_ = std::make_unique<Impl>(frame, contextFor(driver));
+  impl_->setUp();
+}
+
+GlRenderer::~GlRenderer() {
+  std::lock_guard lock(contextMutex);
+  impl_->ctx.makeCurrent();
+  impl_.reset();
+}
+
+std::string GlRenderer::renderer() const {
+  return impl_->ctx.info().renderer + ", " + impl_->ctx.info().version;
+}
+
+void GlRenderer::draw() {
+  std::lock_guard lock(contextMutex);
+  impl_->bind();
+  impl_->pass(false);
+  glFinish();
+}
+
+void GlRenderer::readColorDepth(Image& img) {
+  std::lock_guard lock(contextMutex);
+  impl_->bind();
+  const int W = impl_->f.width, H = impl_->f.height;
+  if (img.width != W || img.height != H)
+    img = Image(W, H);
+  img.renderer = renderer();
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  pass(false);
   glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, img.color.data());
   glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
-  pass(true);
-  glReadPixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, img.prim.data());
   checkGl("reading back");
-  glUseProgram(0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+Image GlRenderer::readBack() {
+  Image img;
+  readColorDepth(img);
+  std::lock_guard lock(contextMutex);
+  impl_->bind();
+  impl_->pass(true);
+  glReadPixels(0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE, img.prim.data());
+  checkGl("reading back the ids");
   return img;
+}
+
+Image renderGl(const scene::FrameSpec& f, GlDriver driver) {
+  GlRenderer r(f, driver);
+  r.draw();
+  return r.readBack();
 }
 
 } // namespace reference

@@ -9,6 +9,8 @@
 // the frame's shading evaluated there.
 #pragma once
 
+#include <memory>
+
 #include <reference/image.h>
 #include <scene/frame.h>
 
@@ -16,6 +18,21 @@ namespace reference {
 
 // Embree's version string ("3.13.5").
 std::string embreeVersion();
+
+// The frame's scene built once (the BVH: what the benchmark times as the build), to be
+// traced many times. `threads` 0: all hardware threads. The frame must outlive it.
+class EmbreeCaster {
+public:
+  explicit EmbreeCaster(const scene::FrameSpec& frame, int threads = 0);
+  ~EmbreeCaster();
+  EmbreeCaster(const EmbreeCaster&) = delete;
+  EmbreeCaster& operator=(const EmbreeCaster&) = delete;
+  Image render() const; // one ray per pixel centre
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Renders the frame. Throws std::runtime_error when Embree fails.
 Image renderEmbree(const scene::FrameSpec& frame);

@@ -12,6 +12,7 @@
 // (a float32 depth buffer) are read back; a second pass writes primitive ids as colours.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <reference/image.h>
@@ -28,6 +29,25 @@ struct GlInfo {
 
 // The driver's GL_RENDERER and GL_VERSION (creating the context if needed).
 GlInfo glInfo(GlDriver driver = GlDriver::Llvmpipe);
+
+// The frame set up once in GL (vertex buffers, texture, framebuffer, matrices), to be
+// drawn many times: what the benchmark times. The frame must outlive the renderer.
+class GlRenderer {
+public:
+  GlRenderer(const scene::FrameSpec& frame, GlDriver driver = GlDriver::Llvmpipe);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  std::string renderer() const;      // GL_RENDERER, GL_VERSION
+  void draw();                       // clear, draw every item, glFinish
+  void readColorDepth(Image& image); // colour and depth of the last draw
+  Image readBack(); // colour, depth, then the ids (a second pass, left in the framebuffer)
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Renders the frame. Throws std::runtime_error with a clear message when no EGL device or
 // context can be created, or the GL reports an error; never skips. A process renders with

@@ -39,6 +39,7 @@ struct FrameSpec {
   int width = 0, height = 0;
   float ambient = 0.2f;
   glm::dvec3 lightWorld{0, 0, 1}; // unit, towards the light
+  bool colorWrites = true;        // false: depth only (a benchmark feature)
   std::vector<FrameItem> items;   // in drawing order
   // What the items point into.
   std::shared_ptr<const SceneInstance> instance;
