@@ -1,4 +1,5 @@
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 
@@ -85,7 +86,10 @@ void main() {
 
 class Context {
 public:
-  explicit Context(GlDriver driver) : driver_(driver) {
+  // The first context of the process is on Mesa's surfaceless platform; a second one, for
+  // the other driver, on the device platform with Mesa's software device: two displays,
+  // each initialised with its own GALLIUM_DRIVER.
+  Context(GlDriver driver, bool second) : driver_(driver) {
     // Mesa picks the gallium driver when the display is initialised.
     setenv("GALLIUM_DRIVER", std::string(toString(driver)).c_str(), 1);
     auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
@@ -93,7 +97,25 @@ public:
     if (!getPlatformDisplay)
       fail("no EGL device can be created: eglGetPlatformDisplayEXT is missing (is libegl-mesa0 "
            "installed?)");
-    display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (!second) {
+      display_ = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    } else {
+      auto queryDevices =
+          reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+      auto queryString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+          eglGetProcAddress("eglQueryDeviceStringEXT"));
+      EGLDeviceEXT devices[16];
+      EGLint count = 0;
+      if (queryDevices && queryString && queryDevices(16, devices, &count))
+        for (EGLint i = 0; i < count && display_ == EGL_NO_DISPLAY; ++i) {
+          const char* ext = queryString(devices[i], EGL_EXTENSIONS);
+          if (ext && std::strstr(ext, "EGL_MESA_device_software"))
+            display_ = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+        }
+      if (display_ == EGL_NO_DISPLAY)
+        fail(
+            fmt::format("no second EGL display (Mesa's software device) for {}", toString(driver)));
+    }
     EGLint major = 0, minor = 0;
     if (display_ == EGL_NO_DISPLAY || !eglInitialize(display_, &major, &minor))
       fail(fmt::format("no EGL device can be created (surfaceless Mesa platform, EGL error "
@@ -192,20 +214,19 @@ private:
 };
 
 std::mutex contextMutex;
-// One context, for the life of the process: it is never torn down, because eglTerminate
-// unloads Mesa's driver, and what the driver leaves allocated could then not even be
-// attributed by the leak checker. Mesa reads GALLIUM_DRIVER once, when the display is
-// initialised, so a process renders with one driver.
-Context* current = nullptr;
+// At most one context per driver, each for the life of the process: never torn down,
+// because eglTerminate unloads Mesa's driver, and what the driver leaves allocated could
+// then not even be attributed by the leak checker.
+Context* contexts[2] = {nullptr, nullptr};
 
 Context& contextFor(GlDriver driver) {
-  if (!current)
-    current = new Context(driver);
-  else if (current->driver() != driver)
-    fail(fmt::format("this process already renders with {}; run {} in another process",
-                     toString(current->driver()), toString(driver)));
-  current->makeCurrent();
-  return *current;
+  Context*& c = contexts[static_cast<int>(driver)];
+  if (!c) {
+    const bool second = contexts[0] || contexts[1];
+    c = new Context(driver, second);
+  }
+  c->makeCurrent();
+  return *c;
 }
 
 void checkGl(const char* what) {

@@ -207,14 +207,22 @@ TEST_CASE("the keystone matrix identity renders as no keystone in the ray caster
   CHECK(ia.color == ib.color);
 }
 
-TEST_CASE("the GL oracle renders with one Mesa driver per process", "[reference]") {
+TEST_CASE("the GL oracle runs llvmpipe and softpipe side by side in one process", "[reference]") {
+  const scene::FrameSpec f =
+      scene::describeFrame(scene::defaultScene(), projection::defaultSite(), 192, 144);
+  const Coverage cov = classify(f);
+  const Image ours = renderOurs(f);
+  const Comparison lp = compare(f, cov, ours, renderGl(f, GlDriver::Llvmpipe), 2);
+  const Comparison sp = compare(f, cov, ours, renderGl(f, GlDriver::Softpipe), 2);
+  const Comparison lp2 = compare(f, cov, ours, renderGl(f, GlDriver::Llvmpipe), 2);
   CHECK_THAT(glInfo(GlDriver::Llvmpipe).renderer, Catch::Contains("llvmpipe"));
+  CHECK_THAT(glInfo(GlDriver::Softpipe).renderer, Catch::Contains("softpipe"));
   CHECK_THAT(glInfo(GlDriver::Llvmpipe).version, Catch::Contains("Compatibility Profile"));
-  // Mesa reads GALLIUM_DRIVER when the display is initialised: softpipe runs in a process
-  // of its own (the rtb crosscheck --gl-driver softpipe tests).
-  CHECK_THROWS_WITH(
-      glInfo(GlDriver::Softpipe),
-      Catch::Contains("already renders with llvmpipe; run softpipe in another process"));
+  INFO(lp.oracle << " / " << sp.oracle);
+  CHECK(lp.ok());
+  CHECK(sp.ok());
+  CHECK(lp2.ok());
+  CHECK(sp.full > 1000);
 }
 
 TEST_CASE("the rules: each kind of disagreement is counted", "[reference]") {

@@ -50,8 +50,8 @@ private:
 };
 
 // Renders the frame. Throws std::runtime_error with a clear message when no EGL device or
-// context can be created, or the GL reports an error; never skips. A process renders with
-// one driver: the first one asked for (asking for the other throws).
+// context can be created, or the GL reports an error; never skips. llvmpipe and softpipe
+// can both be used in one process (two EGL displays).
 Image renderGl(const scene::FrameSpec& frame, GlDriver driver = GlDriver::Llvmpipe);
 
 } // namespace reference
