@@ -18,6 +18,7 @@ add_executable(rtb_tests
   scene/phantom_test.cpp
   scene/scene_file_test.cpp
   reference/crosscheck_test.cpp
+  tools/bench_cli_test.cpp
   tools/crosscheck_cli_test.cpp
   tools/explain_test.cpp
   tools/render_test.cpp)

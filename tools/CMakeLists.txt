@@ -2,10 +2,11 @@
 add_library(rtb_commands STATIC
   rtb/explain.cpp
   rtb/render.cpp
-  rtb/crosscheck.cpp)
+  rtb/crosscheck.cpp
+  rtb/bench.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
-  PUBLIC projection raster scene reference nlohmann_json::nlohmann_json
+  PUBLIC projection raster scene reference bench_harness nlohmann_json::nlohmann_json
   PRIVATE rtb_options fmt::fmt)
 
 add_executable(rtb rtb/main.cpp)

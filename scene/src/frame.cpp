@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <stdexcept>
 
 #include <scene/frame.h>
@@ -30,7 +31,46 @@ void light(FrameSpec& f) {
     it.lightObject = glm::normalize(glm::transpose(glm::dmat3(it.worldFromObject)) * f.lightWorld);
 }
 
+void renumber(FrameSpec& f) {
+  uint32_t base = 0;
+  for (FrameItem& it : f.items) {
+    it.primitiveBase = base;
+    base += static_cast<uint32_t>(it.mesh->triangles());
+  }
+}
+
 } // namespace
+
+void addMesh(FrameSpec& f, Mesh mesh, std::string name, glm::vec4 color) {
+  auto m = std::make_shared<const Mesh>(std::move(mesh));
+  FrameItem it;
+  it.name = std::move(name);
+  it.mesh = m.get();
+  it.worldFromObject = placeOnWindow(*m, f.site.viewing);
+  it.color = color;
+  it.shading = raster::Shading::Lambert;
+  f.owned.push_back(m);
+  f.items.push_back(std::move(it));
+  renumber(f);
+  light(f);
+}
+
+void texturizeAll(FrameSpec& f) {
+  for (FrameItem& it : f.items) {
+    if (it.background)
+      continue;
+    if (!it.uvs) {
+      const Bounds b = boundsOf(*it.mesh);
+      auto uv = std::make_shared<std::vector<glm::vec2>>();
+      for (const glm::vec3& p : it.mesh->positions)
+        uv->emplace_back(4.0 * (p.x - b.lo.x) / std::max(b.hi.x - b.lo.x, 1e-12),
+                         4.0 * (p.y - b.lo.y) / std::max(b.hi.y - b.lo.y, 1e-12));
+      it.uvs = uv.get();
+      f.owned.push_back(uv);
+    }
+    it.shading = raster::Shading::Textured;
+  }
+}
 
 FrameSpec describeFrame(const Scene& sc, const projection::Site& site, int width, int height) {
   FrameSpec f;
@@ -73,11 +113,7 @@ FrameSpec describeFrame(const Scene& sc, const projection::Site& site, int width
     it.planes = d.planes;
     f.items.push_back(std::move(it));
   }
-  uint32_t base = 0;
-  for (FrameItem& it : f.items) {
-    it.primitiveBase = base;
-    base += static_cast<uint32_t>(it.mesh->triangles());
-  }
+  renumber(f);
   light(f);
   return f;
 }

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <rtb/bench.h>
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
 #include <rtb/render.h>
@@ -115,6 +116,26 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
   crossCmd->add_flag("--json", crossJson, "Print crosscheck.json on standard output");
 
+  rtb::BenchRequest benchReq;
+  bool quick = false, headlineOnly = false, full = false, noProgress = false;
+  std::string shardText;
+  CLI::App* benchCmd = app.add_subcommand(
+      "bench", "Benchmark sweeps: ours next to llvmpipe, softpipe and Embree (docs/benchmarks.md)");
+  benchCmd->add_flag("--quick", quick, "The quick sweep (the default; under a minute)");
+  benchCmd->add_flag("--headline", headlineOnly, "Only the headline: the paper's scene");
+  benchCmd->add_flag("--full", full, "The full sweep of docs/benchmarks.md");
+  benchCmd->add_option("--out", benchReq.outDir, "Output directory (default: out/bench)");
+  benchCmd->add_option("--frames", benchReq.frames, "Timed frames per configuration")
+      ->check(CLI::Range(1, 1000));
+  benchCmd->add_option("--warmup", benchReq.warmup, "Warm-up frames per configuration")
+      ->check(CLI::Range(0, 100));
+  benchCmd
+      ->add_option("--max-triangles", benchReq.maxTriangles,
+                   "Cap every triangle budget (small runs)")
+      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
+  benchCmd->add_option("--shard", shardText, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
+  benchCmd->add_flag("--no-progress", noProgress, "No progress bar");
+
   std::string textureOut = "linen.png";
   int textureSize = 256;
   CLI::App* textureCmd =
@@ -180,6 +201,31 @@ int main(int argc, char** argv) {
       std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
       if (!r.ok)
         return 1;
+    }
+    if (benchCmd->parsed()) {
+      if (int(quick) + int(headlineOnly) + int(full) > 1)
+        throw UsageError("--quick, --headline, --full: give one of them");
+      benchReq.sweep = full ? "full" : headlineOnly ? "headline" : "quick";
+      if (!shardText.empty()) {
+        int i = -1, n = 0;
+        char slash = 0, rest = 0;
+        if (std::sscanf(shardText.c_str(), "%d%c%d%c", &i, &slash, &n, &rest) != 3 ||
+            slash != '/' || n < 1 || i < 0 || i >= n)
+          throw UsageError("--shard " + shardText + ": expected i/n with 0 <= i < n, such as 0/4");
+        benchReq.shardIndex = i;
+        benchReq.shardCount = n;
+      }
+      benchReq.progress = !noProgress;
+      std::string text;
+      try {
+        text = rtb::runBench(benchReq);
+      } catch (const projection::InputError&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        std::cerr << "rtb bench: " << e.what() << "\n";
+        return 1;
+      }
+      std::cout << text << "\n";
     }
     if (textureCmd->parsed()) {
       const std::vector<uint32_t> t = scene::wovenTexture(textureSize);

@@ -33,8 +33,8 @@ ordered_json rows(const glm::dmat4& m) {
 } // namespace
 
 scene::FrameSpec describeInputs(const std::string& sitePath, const std::string& mesh,
-                                const std::string& sceneFile, uint64_t phantomTriangles,
-                                int width, int height) {
+                                const std::string& sceneFile, uint64_t phantomTriangles, int width,
+                                int height) {
   scene::Scene sc = !sceneFile.empty() ? scene::loadScene(sceneFile)
                     : !mesh.empty()    ? scene::meshScene(mesh)
                                        : scene::defaultScene();
@@ -48,8 +48,8 @@ scene::FrameSpec describeInputs(const std::string& sitePath, const std::string& 
 
 RenderResult runRender(const RenderRequest& req) {
   // Everything that can be wrong with the input is found before anything is written.
-  const scene::FrameSpec frame = describeInputs(req.site, req.mesh, req.scene,
-                                                req.phantomTriangles, req.width, req.height);
+  const scene::FrameSpec frame =
+      describeInputs(req.site, req.mesh, req.scene, req.phantomTriangles, req.width, req.height);
   const int width = frame.width, height = frame.height;
   const projection::SiteProjection& sp = frame.site;
   const std::vector<raster::DrawCall> draws = scene::drawCalls(frame);

@@ -29,8 +29,8 @@ struct RenderResult {
 // built-in default scene; the site given, else the scene's, else the built-in default.
 // Throws projection::InputError for bad input.
 scene::FrameSpec describeInputs(const std::string& site, const std::string& mesh,
-                                const std::string& sceneFile, uint64_t phantomTriangles,
-                                int width, int height);
+                                const std::string& sceneFile, uint64_t phantomTriangles, int width,
+                                int height);
 
 // Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.
 // Throws projection::InputError for bad input (then nothing is written).

@@ -45,6 +45,7 @@ struct FrameSpec {
   std::shared_ptr<const SceneInstance> instance;
   std::shared_ptr<const Mesh> table;
   std::shared_ptr<const raster::Texture> texture; // of the Textured items (the woven linen)
+  std::vector<std::shared_ptr<const void>> owned; // what addMesh and addPlanarUvs added
 
   uint32_t primitives() const; // the number of triangles of all items
   // The item whose primitive ids hold `prim`, or nullptr.
@@ -60,6 +61,15 @@ FrameSpec describeFrame(const Scene& scene, const projection::Site& site, int wi
 // The same frame in another site with the same window (another eye, another keystone):
 // the meshes stay where they are.
 FrameSpec withSite(const FrameSpec& frame, const projection::Site& site);
+
+// Adds a mesh of the caller's (a generated sphere, say), placed on the window as a mesh file
+// is (scene::placeOnWindow), Lambert shaded in `color`, after the other items.
+void addMesh(FrameSpec& frame, Mesh mesh, std::string name, glm::vec4 color);
+
+// Gives every non-background item without texture coordinates a planar mapping (object x
+// and y over its bounds, 4 repeats) and makes every mesh item Textured with the woven
+// texture (a benchmark feature).
+void texturizeAll(FrameSpec& frame);
 
 // Our rasteriser's draw calls for the frame: clipFromObject = keystone * frustum * T *
 // model, planes given GL-style under the modelview T * model.

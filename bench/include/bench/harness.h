@@ -1,0 +1,90 @@
+// The benchmark harness: sweeps of scene size, resolution, threads, ISA and features,
+// run with our rasteriser next to OpenGL on Mesa (llvmpipe, softpipe) and the Embree ray
+// caster in the same process. See docs/benchmarks.md.
+//
+// A sweep is a list of groups; a group is one frame (scene, triangle budget, size,
+// features) and the backend configurations drawn in it. Within a group every
+// configuration draws one frame per round, warm-up rounds first, so that machine drift
+// hits all alike; the median, min and max of the timed rounds are reported.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <raster/isa.h>
+
+namespace bench {
+
+// Scenes: "phantom" (the layered phantom at a triangle budget), "sphere" (an icosphere,
+// 20 * 4^s triangles, s chosen for the budget), or a mesh file's path.
+// Features: "depth" (depth only, no colour writes), "lambert", "textured" (every mesh
+// woven-textured, planar coordinates where it has none), "lambert+clip2" (two user clip
+// planes per mesh), "lambert+clip2+keystone" (and the site's exact keystone; every other
+// feature draws without keystone).
+struct Backend {
+  std::string name; // "ours", "llvmpipe", "softpipe", "embree"
+  int threads = 1;
+  raster::Isa isa = raster::Isa::Scalar; // ours only
+};
+
+struct Group {
+  std::string scene;
+  uint64_t triangles = 0; // the budget asked for
+  int width = 1024, height = 768;
+  std::string features = "lambert";
+  std::vector<Backend> backends;
+};
+
+struct Row {
+  std::string backend, scene;
+  uint64_t triangles = 0; // drawn
+  int width = 0, height = 0, threads = 0;
+  std::string isa, features;
+  std::string phase; // "frame" (clear + draw, GL: + glFinish), "readback", "build", "trace"
+  double msMedian = 0, msMin = 0, msMax = 0;
+  double mtriPerS = 0, mpixPerS = 0; // triangles and image pixels per second at the median
+  int samples = 0;
+};
+
+struct Options {
+  int frames = 7, warmup = 2;
+  uint64_t maxTriangles = 0; // > 0: caps every budget (tiny runs in tests)
+  int shardIndex = 0, shardCount = 1;
+  bool progress = true; // a progress bar on standard error when it is a terminal
+};
+
+std::vector<Group> quickSweep();    // under a minute: the headline and 1024x768 ours/llvmpipe
+std::vector<Group> fullSweep();     // the study of docs/benchmarks.md
+std::vector<Group> headlineSweep(); // the paper's scene: ours 1 and 2 threads, llvmpipe, embree
+
+// The groups of shard i of n (every n-th group from the i-th).
+std::vector<Group> shard(const std::vector<Group>& groups, int index, int count);
+
+// Runs the groups; `onRow` sees each row as it is measured.
+std::vector<Row> run(const std::vector<Group>& groups, const Options& options,
+                     const std::function<void(const Row&)>& onRow = {});
+
+std::string csvHeader();
+std::string csvLine(const Row& row);
+
+// The machine: CPU model, cores, ISAs, Mesa (GL_RENDERER, GL_VERSION) and Embree versions.
+nlohmann::ordered_json machine();
+
+// The headline figures from rows of headlineSweep() (or any rows holding its groups):
+// frames per second of ours and llvmpipe and their ratio, Embree's trace, thread scaling.
+struct Headline {
+  bool found = false;
+  uint64_t triangles = 0;
+  double oursFps = 0, ours1Fps = 0, llvmpipeFps = 0, embreeTraceMs = 0, oursMs = 0;
+  double ratioLlvmpipe() const { return oursFps / llvmpipeFps; }
+  double ratioEmbree() const { return embreeTraceMs / oursMs; }
+  double threadScaling() const { return oursFps / ours1Fps; }
+  std::string text() const;
+};
+Headline headline(const std::vector<Row>& rows);
+
+} // namespace bench

@@ -1,0 +1,369 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include <bench/harness.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <projection/site.h>
+#include <raster/framebuffer.h>
+#include <raster/pipeline.h>
+#include <reference/embree.h>
+#include <reference/gl.h>
+#include <scene/frame.h>
+#include <scene/mesh.h>
+#include <scene/scene_file.h>
+
+namespace bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+int cores() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+bool has(const std::string& features, const char* f) {
+  return features.find(f) != std::string::npos;
+}
+
+// The frame of a group.
+scene::FrameSpec frameOf(const Group& g, uint64_t maxTriangles) {
+  const uint64_t budget = maxTriangles ? std::min(g.triangles, maxTriangles) : g.triangles;
+  projection::Site site = projection::defaultSite();
+  site.keystone = has(g.features, "keystone") ? projection::KeystoneMode::Exact
+                                              : projection::KeystoneMode::None;
+  scene::Scene sc = scene::defaultScene();
+  if (g.scene == "phantom") {
+    for (scene::SceneMesh& m : sc.meshes)
+      m.peel = 0.0; // whole: the features add the planes
+    sc.lateral = 0.0;
+    sc.phantomTriangles = std::max<uint64_t>(budget, 64);
+  } else if (g.scene == "sphere") {
+    sc.meshes.clear();
+  } else {
+    sc = scene::meshScene(g.scene);
+  }
+  scene::FrameSpec f = scene::describeFrame(sc, site, g.width, g.height);
+  if (g.scene == "sphere") {
+    int s = 0; // 20 * 4^s triangles, the nearest to the budget in log scale
+    while (s < 11 && std::abs(std::log(20.0 * std::pow(4.0, s + 1) / double(budget))) <
+                         std::abs(std::log(20.0 * std::pow(4.0, s) / double(budget))))
+      ++s;
+    scene::addMesh(f, scene::icosphere(s), "sphere", glm::vec4(0.87f, 0.80f, 0.68f, 1.0f));
+  }
+  if (has(g.features, "depth"))
+    f.colorWrites = false;
+  if (has(g.features, "textured"))
+    scene::texturizeAll(f);
+  else
+    for (scene::FrameItem& it : f.items)
+      if (it.shading == raster::Shading::Textured)
+        it.shading = raster::Shading::Lambert;
+  if (has(g.features, "clip2"))
+    for (scene::FrameItem& it : f.items) {
+      if (it.background)
+        continue;
+      // Two planes in the object's frame: 30 % off one end, 25 % off one side.
+      const scene::Bounds b = scene::boundsOf(*it.mesh);
+      const glm::dvec3 e = b.hi - b.lo;
+      it.planes.emplace_back(0.0, 1.0, 0.0, -(b.lo.y + 0.3 * e.y));
+      it.planes.emplace_back(-1.0, 0.0, 0.0, b.lo.x + 0.75 * e.x);
+    }
+  return f;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Row rowOf(const Group& g, const scene::FrameSpec& f, const Backend& b, const std::string& phase,
+          const std::vector<double>& ms) {
+  Row r;
+  r.backend = b.name;
+  r.scene = g.scene;
+  r.triangles = f.primitives();
+  r.width = f.width, r.height = f.height;
+  r.threads = b.threads;
+  r.isa = b.name == "ours" ? std::string(raster::toString(b.isa)) : "-";
+  r.features = g.features;
+  r.phase = phase;
+  r.msMedian = median(ms);
+  r.msMin = *std::min_element(ms.begin(), ms.end());
+  r.msMax = *std::max_element(ms.begin(), ms.end());
+  r.mtriPerS = double(r.triangles) / (r.msMedian * 1e3);
+  r.mpixPerS = double(r.width) * r.height / (r.msMedian * 1e3);
+  r.samples = static_cast<int>(ms.size());
+  return r;
+}
+
+// One backend configuration drawing the group's frame.
+struct Runner {
+  Backend backend;
+  std::function<void()> frame;
+  std::vector<double> ms;
+  std::vector<Row> extra; // build, readback
+};
+
+void progressBar(size_t done, size_t total, const std::string& what, bool enabled) {
+  if (!enabled)
+    return;
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * done / total) : width;
+  std::fprintf(stderr, "\r[%s%s] %zu/%zu %-60.60s", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), done, total, what.c_str());
+  if (done == total)
+    std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+} // namespace
+
+std::vector<Group> headlineSweep() {
+  Group g{"phantom", 124355, 1024, 768, "lambert+clip2+keystone", {}};
+  g.backends = {{"ours", 1, raster::bestIsa()},
+                {"ours", 2, raster::bestIsa()},
+                {"llvmpipe", cores(), raster::Isa::Scalar},
+                {"embree", 2, raster::Isa::Scalar}};
+  return {g};
+}
+
+std::vector<Group> quickSweep() {
+  std::vector<Group> s = headlineSweep();
+  Group sphere{"sphere", 81920, 1024, 768, "lambert", {}};
+  sphere.backends = {{"ours", 2, raster::bestIsa()}, {"llvmpipe", cores(), raster::Isa::Scalar}};
+  s.push_back(sphere);
+  Group small{"phantom", 4096, 640, 480, "lambert", {}};
+  small.backends = {{"ours", 2, raster::bestIsa()},
+                    {"llvmpipe", cores(), raster::Isa::Scalar},
+                    {"softpipe", 1, raster::Isa::Scalar}};
+  s.push_back(small);
+  return s;
+}
+
+std::vector<Group> fullSweep() {
+  const int n = cores();
+  const raster::Isa best = raster::bestIsa();
+  std::vector<Group> s = headlineSweep();
+  auto peers = [&](uint64_t triangles) {
+    std::vector<Backend> b = {{"ours", n, best},
+                              {"llvmpipe", n, raster::Isa::Scalar},
+                              {"embree", n, raster::Isa::Scalar}};
+    if (triangles <= (1u << 14))
+      b.push_back({"softpipe", 1, raster::Isa::Scalar});
+    return b;
+  };
+  // Triangle count: the phantom at 2^10 .. 2^22, spheres of 1280 .. 5.2M.
+  for (int k = 10; k <= 22; ++k)
+    s.push_back({"phantom", uint64_t(1) << k, 1024, 768, "lambert", peers(uint64_t(1) << k)});
+  for (int sub = 3; sub <= 9; ++sub) {
+    const uint64_t t = 20 * (uint64_t(1) << (2 * sub));
+    s.push_back({"sphere", t, 1024, 768, "lambert", peers(t)});
+  }
+  // Resolution.
+  for (auto [w, h] : {std::pair{640, 480}, {1024, 768}, {1920, 1080}, {3840, 2160}})
+    s.push_back({"phantom", 124355, w, h, "lambert", peers(124355)});
+  // Features.
+  for (const char* f : {"depth", "lambert", "textured", "lambert+clip2", "lambert+clip2+keystone"})
+    s.push_back({"phantom", 124355, 1024, 768, f, peers(124355)});
+  // Threads and ISA: ours alone.
+  for (const char* sc : {"phantom", "sphere"}) {
+    Group g{sc, sc == std::string("phantom") ? 124355u : 1310720u, 1024, 768, "lambert", {}};
+    for (raster::Isa isa : raster::supportedIsas())
+      for (int t = 1; t <= n; ++t)
+        g.backends.push_back({"ours", t, isa});
+    s.push_back(g);
+  }
+  // Real meshes (scripts/fetch-meshes.sh puts them in .cache/meshes).
+  for (const char* m :
+       {"bunny00.off", "head.off", "femur.off", "elephant.off", "cow.off", "fandisk.off"})
+    s.push_back({std::string(".cache/meshes/") + m, 0, 1024, 768, "lambert", peers(1u << 16)});
+  return s;
+}
+
+std::vector<Group> shard(const std::vector<Group>& groups, int index, int count) {
+  std::vector<Group> out;
+  for (size_t i = 0; i < groups.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(count)) == index)
+      out.push_back(groups[i]);
+  return out;
+}
+
+std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
+                     const std::function<void(const Row&)>& onRow) {
+  std::vector<Row> rows;
+  const bool bar = o.progress && ::isatty(2);
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const Group& g = groups[gi];
+    Group sized = g;
+    if (sized.triangles == 0)
+      sized.triangles = 1; // mesh files: their own count
+    const scene::FrameSpec f = frameOf(sized, o.maxTriangles);
+    progressBar(
+        gi, groups.size(),
+        fmt::format("{} {} {}x{} {}", g.scene, f.primitives(), f.width, f.height, g.features), bar);
+    // Set up every configuration of the group, timing what is set up once.
+    std::vector<std::unique_ptr<Runner>> runners;
+    std::vector<std::unique_ptr<raster::Framebuffer>> targets;
+    std::vector<std::unique_ptr<raster::Rasterizer>> rasterizers;
+    std::vector<std::unique_ptr<reference::GlRenderer>> gls;
+    std::vector<std::unique_ptr<reference::EmbreeCaster>> casters;
+    const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
+    for (const Backend& b : g.backends) {
+      auto r = std::make_unique<Runner>();
+      r->backend = b;
+      if (b.name == "ours") {
+        targets.push_back(std::make_unique<raster::Framebuffer>(f.width, f.height));
+        rasterizers.push_back(std::make_unique<raster::Rasterizer>(
+            raster::RasterOptions{.isa = b.isa, .threads = b.threads}));
+        raster::Framebuffer* fb = targets.back().get();
+        raster::Rasterizer* ras = rasterizers.back().get();
+        r->frame = [fb, ras, &draws] {
+          fb->clear();
+          ras->draw(*fb, draws);
+        };
+      } else if (b.name == "llvmpipe" || b.name == "softpipe") {
+        gls.push_back(std::make_unique<reference::GlRenderer>(
+            f,
+            b.name == "llvmpipe" ? reference::GlDriver::Llvmpipe : reference::GlDriver::Softpipe));
+        reference::GlRenderer* gl = gls.back().get();
+        r->frame = [gl] { gl->draw(); };
+      } else if (b.name == "embree") {
+        std::vector<double> build;
+        for (int k = 0; k < (f.primitives() < 500000 ? 3 : 1); ++k) {
+          const auto t0 = Clock::now();
+          casters.push_back(std::make_unique<reference::EmbreeCaster>(f, b.threads));
+          build.push_back(msSince(t0));
+          if (casters.size() > 1)
+            casters.erase(casters.begin());
+        }
+        r->extra.push_back(rowOf(g, f, b, "build", build));
+        reference::EmbreeCaster* c = casters.back().get();
+        r->frame = [c] { (void)c->render(); };
+      } else {
+        throw std::invalid_argument("bench: unknown backend " + b.name);
+      }
+      runners.push_back(std::move(r));
+    }
+    // Rounds: every configuration one frame per round.
+    for (int round = 0; round < o.warmup + o.frames; ++round)
+      for (auto& r : runners) {
+        const auto t0 = Clock::now();
+        r->frame();
+        const double ms = msSince(t0);
+        if (round >= o.warmup)
+          r->ms.push_back(ms);
+      }
+    // GL readback, apart.
+    size_t glIndex = 0;
+    for (auto& r : runners)
+      if (r->backend.name == "llvmpipe" || r->backend.name == "softpipe") {
+        reference::GlRenderer* gl = gls[glIndex++].get();
+        reference::Image img;
+        std::vector<double> ms;
+        for (int k = 0; k < 3; ++k) {
+          const auto t0 = Clock::now();
+          gl->readColorDepth(img);
+          ms.push_back(msSince(t0));
+        }
+        r->extra.push_back(rowOf(g, f, r->backend, "readback", ms));
+      }
+    for (auto& r : runners) {
+      const std::string phase = r->backend.name == "embree" ? "trace" : "frame";
+      std::vector<Row> out = {rowOf(g, f, r->backend, phase, r->ms)};
+      out.insert(out.end(), r->extra.begin(), r->extra.end());
+      for (const Row& row : out) {
+        rows.push_back(row);
+        if (onRow)
+          onRow(row);
+      }
+    }
+  }
+  progressBar(groups.size(), groups.size(), "done", bar);
+  return rows;
+}
+
+std::string csvHeader() {
+  return "backend,scene,triangles,width,height,threads,isa,features,ms_median,ms_min,ms_max,"
+         "mtri_per_s,mpix_per_s,phase,samples";
+}
+
+std::string csvLine(const Row& r) {
+  return fmt::format("{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}", r.backend,
+                     r.scene, r.triangles, r.width, r.height, r.threads, r.isa, r.features,
+                     r.msMedian, r.msMin, r.msMax, r.mtriPerS, r.mpixPerS, r.phase, r.samples);
+}
+
+nlohmann::ordered_json machine() {
+  std::string model = "unknown";
+  std::ifstream cpu("/proc/cpuinfo");
+  for (std::string line; std::getline(cpu, line);)
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  nlohmann::ordered_json isas = nlohmann::ordered_json::array();
+  for (raster::Isa i : raster::supportedIsas())
+    isas.push_back(std::string(raster::toString(i)));
+  const reference::GlInfo gl = reference::glInfo(reference::GlDriver::Llvmpipe);
+  const size_t mesa = gl.version.find("Mesa ");
+  return {{"cpu_model", model},
+          {"cores", cores()},
+          {"isas", isas},
+          {"best_isa", std::string(raster::toString(raster::bestIsa()))},
+          {"gl_renderer", gl.renderer},
+          {"gl_version", gl.version},
+          {"mesa_version", mesa == std::string::npos ? "unknown" : gl.version.substr(mesa + 5)},
+          {"embree_version", reference::embreeVersion()}};
+}
+
+Headline headline(const std::vector<Row>& rows) {
+  Headline h;
+  const Group g = headlineSweep().front();
+  for (const Row& r : rows) {
+    if (r.scene != g.scene || r.features != g.features || r.width != g.width ||
+        r.height != g.height)
+      continue;
+    if (r.triangles < 100000)
+      continue; // a capped (tiny) run is not the headline
+    h.triangles = r.triangles;
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 2)
+      h.oursFps = 1000.0 / r.msMedian, h.oursMs = r.msMedian;
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 1)
+      h.ours1Fps = 1000.0 / r.msMedian;
+    if (r.backend == "llvmpipe" && r.phase == "frame")
+      h.llvmpipeFps = 1000.0 / r.msMedian;
+    if (r.backend == "embree" && r.phase == "trace")
+      h.embreeTraceMs = r.msMedian;
+  }
+  h.found = h.oursFps > 0 && h.ours1Fps > 0 && h.llvmpipeFps > 0 && h.embreeTraceMs > 0;
+  return h;
+}
+
+std::string Headline::text() const {
+  if (!found)
+    return "headline: not in these rows";
+  return fmt::format(
+      "headline (the phantom, {} triangles, 1024x768, Lambert, depth, 2 clip planes, keystone "
+      "exact):\n"
+      "  ours {:.1f} fps (2 threads), llvmpipe {:.1f} fps: {:.2f} x llvmpipe\n"
+      "  Embree trace {:.1f} ms: ours is {:.1f} x faster per frame\n"
+      "  ours 1 -> 2 threads: {:.2f} x\n"
+      "  the paper: 23 Hz for 104,741 polygons (Pentium III, GeForce2)",
+      triangles, oursFps, llvmpipeFps, ratioLlvmpipe(), embreeTraceMs, ratioEmbree(),
+      threadScaling());
+}
+
+} // namespace bench

@@ -1,0 +1,111 @@
+// rtb bench, run tiny so that the harness itself is tested: the CSV's columns and rows,
+// the machine report, shards, and bad input. (No timing is asserted: performance is
+// measured by the harness, never by tests.)
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+using testutil::rtb;
+using testutil::Scratch;
+using testutil::slurp;
+
+namespace {
+
+std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(slurp(p));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');)
+      cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+const std::string kTiny = " --frames 1 --warmup 0 --max-triangles 2000 --no-progress";
+
+} // namespace
+
+TEST_CASE("rtb bench --quick, tiny: the CSV and the machine report", "[tools][bench]") {
+  Scratch s;
+  const fs::path out = s.dir / "b";
+  const testutil::Run r = rtb("bench --quick" + kTiny + " --out \"" + out.string() + "\"");
+  INFO(r.out << r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto rows = readCsv(out / "bench.csv");
+  REQUIRE(rows.size() > 1);
+  const std::vector<std::string> want = {
+      "backend",  "scene",     "triangles", "width",  "height",     "threads",   "isa",
+      "features", "ms_median", "ms_min",    "ms_max", "mtri_per_s", "mpix_per_s"};
+  REQUIRE(rows[0].size() >= want.size());
+  CHECK(std::equal(want.begin(), want.end(), rows[0].begin()));
+  std::set<std::string> at1024; // backends measured at 1024 x 768
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto& c = rows[i];
+    REQUIRE(c.size() == rows[0].size());
+    CHECK(std::set<std::string>{"ours", "llvmpipe", "softpipe", "embree"}.count(c[0]) == 1);
+    CHECK(std::stoull(c[2]) <= 2002); // capped (plus the table top)
+    const double median = std::stod(c[8]), lo = std::stod(c[9]), hi = std::stod(c[10]);
+    CHECK(lo <= median);
+    CHECK(median <= hi);
+    CHECK(lo > 0);
+    if (c[3] == "1024" && c[4] == "768")
+      at1024.insert(c[0]);
+  }
+  CHECK(at1024.count("ours") == 1);
+  CHECK(at1024.count("llvmpipe") == 1);
+  const nlohmann::json m = nlohmann::json::parse(slurp(out / "machine.json"));
+  for (const char* k :
+       {"cpu_model", "cores", "isas", "gl_renderer", "mesa_version", "embree_version"})
+    CHECK(m.contains(k));
+  CHECK_THAT(m.at("gl_renderer").get<std::string>(), Catch::Contains("llvmpipe"));
+  CHECK(m.at("rows").get<size_t>() == rows.size() - 1);
+}
+
+TEST_CASE("rtb bench --shard: the slices make the whole sweep", "[tools][bench]") {
+  Scratch s;
+  const fs::path out = s.dir / "b";
+  std::multiset<std::string> sharded;
+  for (int i = 0; i < 2; ++i) {
+    const testutil::Run r = rtb("bench --quick" + kTiny + " --shard " + std::to_string(i) +
+                                "/2 --out \"" + out.string() + "\"");
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    const auto rows = readCsv(out / ("bench_" + std::to_string(i) + "of2.csv"));
+    REQUIRE(rows.size() > 1);
+    for (size_t k = 1; k < rows.size(); ++k)
+      sharded.insert(rows[k][0] + "," + rows[k][1] + "," + rows[k][3] + "x" + rows[k][4] + "," +
+                     rows[k][5] + "," + rows[k][7] + "," + rows[k][13]);
+  }
+  const testutil::Run whole = rtb("bench --quick" + kTiny + " --out \"" + out.string() + "\"");
+  REQUIRE(whole.exitCode == 0);
+  std::multiset<std::string> all;
+  const auto rows = readCsv(out / "bench.csv");
+  for (size_t k = 1; k < rows.size(); ++k)
+    all.insert(rows[k][0] + "," + rows[k][1] + "," + rows[k][3] + "x" + rows[k][4] + "," +
+               rows[k][5] + "," + rows[k][7] + "," + rows[k][13]);
+  CHECK(sharded == all);
+}
+
+TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
+  Scratch s;
+  const fs::path out = s.dir / "b";
+  for (const std::string& args : {std::string("--shard 2/2"), std::string("--shard 1"),
+                                  std::string("--quick --full"), std::string("--frames 0")}) {
+    const testutil::Run r = rtb("bench " + args + " --out \"" + out.string() + "\"");
+    INFO(args << ": " << r.err);
+    CHECK(r.exitCode == 2);
+    CHECK(r.out.empty());
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(out));
+  }
+}

@@ -1,0 +1,55 @@
+#include <fstream>
+
+#include <bench/harness.h>
+#include <fmt/format.h>
+#include <rtb/bench.h>
+#include <rtb/outputs.h>
+
+namespace rtb {
+
+std::string runBench(const BenchRequest& req) {
+  std::vector<bench::Group> groups = req.sweep == "full"       ? bench::fullSweep()
+                                     : req.sweep == "headline" ? bench::headlineSweep()
+                                                               : bench::quickSweep();
+  groups = bench::shard(groups, req.shardIndex, req.shardCount);
+  bench::Options o;
+  if (req.frames > 0)
+    o.frames = req.frames;
+  if (req.warmup >= 0)
+    o.warmup = req.warmup;
+  o.maxTriangles = req.maxTriangles;
+  o.progress = req.progress;
+  makeOutputDirectory(req.outDir);
+  const nlohmann::ordered_json machine = bench::machine();
+  const std::vector<bench::Row> rows = bench::run(groups, o);
+
+  const std::string csvName = req.shardCount > 1
+                                  ? fmt::format("bench_{}of{}.csv", req.shardIndex, req.shardCount)
+                                  : "bench.csv";
+  Outputs out(req.outDir);
+  {
+    std::ofstream csv(out.temp(csvName));
+    csv << bench::csvHeader() << "\n";
+    for (const bench::Row& r : rows)
+      csv << bench::csvLine(r) << "\n";
+    nlohmann::ordered_json j = machine;
+    j["sweep"] = req.sweep;
+    j["shard"] = {req.shardIndex, req.shardCount};
+    j["frames"] = o.frames;
+    j["warmup"] = o.warmup;
+    j["max_triangles"] = o.maxTriangles;
+    j["rows"] = rows.size();
+    std::ofstream(out.temp("machine.json")) << j.dump(2) << "\n";
+  }
+  out.commit();
+  std::string text = fmt::format(
+      "rtb bench: {} sweep{}, {} rows; wrote {}/{} and machine.json", req.sweep,
+      req.shardCount > 1 ? fmt::format(" (shard {}/{})", req.shardIndex, req.shardCount) : "",
+      rows.size(), req.outDir, csvName);
+  const bench::Headline h = bench::headline(rows);
+  if (h.found)
+    text.append("\n").append(h.text());
+  return text;
+}
+
+} // namespace rtb
