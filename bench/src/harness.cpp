@@ -9,6 +9,8 @@
 
 #include <bench/harness.h>
 #include <fmt/format.h>
+#include <limits>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <projection/site.h>
@@ -203,6 +205,12 @@ std::vector<Group> shard(const std::vector<Group>& groups, int index, int count)
 
 std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
                      const std::function<void(const Row&)>& onRow) {
+  // No backend pays page faults for memory it frees and takes again every frame: glibc
+  // would otherwise give large blocks back to the system at once (mmap / trim) and fault
+  // them in again on the next frame. llvmpipe allocates its scene per frame; with glibc's
+  // defaults its frame on the paper's scene measured about 3 times slower.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   std::vector<Row> rows;
   const bool bar = o.progress && ::isatty(2);
   for (size_t gi = 0; gi < groups.size(); ++gi) {
@@ -260,6 +268,9 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
     // Rounds: every configuration one frame per round.
     for (int round = 0; round < o.warmup + o.frames; ++round)
       for (auto& r : runners) {
+        // Every frame starts from a quiet machine: the threads of the previous one (TBB's
+        // spinning workers, llvmpipe's rasteriser threads) have gone to sleep.
+        std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
         const auto t0 = Clock::now();
         r->frame();
         const double ms = msSince(t0);

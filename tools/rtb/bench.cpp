@@ -1,3 +1,4 @@
+#include <cstdlib>
 #include <fstream>
 
 #include <bench/harness.h>
@@ -19,6 +20,8 @@ std::string runBench(const BenchRequest& req) {
     o.warmup = req.warmup;
   o.maxTriangles = req.maxTriangles;
   o.progress = req.progress;
+  if (const char* p = std::getenv("RTB_BENCH_PAUSE_MS"))
+    o.pauseMs = std::atoi(p);
   makeOutputDirectory(req.outDir);
   const nlohmann::ordered_json machine = bench::machine();
   const std::vector<bench::Row> rows = bench::run(groups, o);

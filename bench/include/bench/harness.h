@@ -52,6 +52,7 @@ struct Row {
 
 struct Options {
   int frames = 7, warmup = 2;
+  int pauseMs = 20; // before every frame, untimed
   uint64_t maxTriangles = 0; // > 0: caps every budget (tiny runs in tests)
   int shardIndex = 0, shardCount = 1;
   bool progress = true; // a progress bar on standard error when it is a terminal

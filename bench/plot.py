@@ -1,0 +1,240 @@
+#!/usr/bin/python3
+"""Plots of a benchmark CSV written by `rtb bench` (docs/benchmarks.md).
+
+    bench/plot.py out/bench/bench.csv [more.csv ...] --out DIR
+
+Several CSVs (shards) are read as one. Writes into DIR:
+  mtri_vs_triangles.png   million triangles per second against triangle count, log-log,
+                          per backend (the phantom at 1024x768, Lambert)
+  ms_vs_resolution.png    ms per frame against resolution, per backend
+  speedup_llvmpipe.png    ours' speed-up over llvmpipe against triangle count
+  threads.png             ours' frame rate against threads, per ISA
+  isa.png                 ours per ISA at the machine's cores
+  tables.md               the tables of docs/benchmarks.md
+Uses Debian's python3-matplotlib (run with /usr/bin/python3).
+"""
+import argparse
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLORS = {"ours": "#d62728", "llvmpipe": "#1f77b4", "softpipe": "#9467bd", "embree": "#2ca02c"}
+
+
+def read(paths):
+    rows = []
+    for p in paths:
+        with open(p, newline="") as f:
+            for r in csv.DictReader(f):
+                for k in ("triangles", "width", "height", "threads"):
+                    r[k] = int(r[k])
+                for k in ("ms_median", "ms_min", "ms_max", "mtri_per_s", "mpix_per_s"):
+                    r[k] = float(r[k])
+                rows.append(r)
+    return rows
+
+
+def timing(r):
+    """The row that is a backend's frame time: a frame, or Embree's trace."""
+    return r["phase"] in ("frame", "trace")
+
+
+def by_backend(rows):
+    out = {}
+    for r in rows:
+        key = r["backend"]
+        out.setdefault(key, []).append(r)
+    return out
+
+
+def save(fig, out, name):
+    path = os.path.join(out, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print("wrote", path)
+
+
+def largest_threads(rows, backend):
+    ts = [r["threads"] for r in rows if r["backend"] == backend]
+    return max(ts) if ts else None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("csv", nargs="+")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    rows = read(a.csv)
+    os.makedirs(a.out, exist_ok=True)
+    n = max(r["threads"] for r in rows if r["backend"] == "ours")
+    sweep = [r for r in rows if timing(r) and r["features"] == "lambert" and r["width"] == 1024
+             and r["height"] == 768 and r["scene"] in ("phantom", "sphere")
+             and (r["backend"] != "ours" or r["threads"] == n)]
+
+    # Mtri/s against triangle count.
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for (backend, scene), marker in [((b, s), m) for b in COLORS for s, m in (("phantom", "o"), ("sphere", "s"))]:
+        pts = sorted((r["triangles"], r["mtri_per_s"]) for r in sweep
+                     if r["backend"] == backend and r["scene"] == scene)
+        if pts:
+            ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
+                    linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("triangles")
+    ax.set_ylabel("million triangles per second")
+    ax.set_title(f"1024x768, Lambert, {n} threads (Embree: trace)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, a.out, "mtri_vs_triangles.png")
+
+    # Speed-up over llvmpipe.
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for scene, marker in (("phantom", "o"), ("sphere", "s")):
+        ours = {r["triangles"]: r["ms_median"] for r in sweep if r["backend"] == "ours" and r["scene"] == scene}
+        lp = {r["triangles"]: r["ms_median"] for r in sweep if r["backend"] == "llvmpipe" and r["scene"] == scene}
+        pts = sorted((t, lp[t] / ours[t]) for t in ours if t in lp)
+        if pts:
+            ax.plot(*zip(*pts), marker=marker, label=scene)
+    ax.set_xscale("log")
+    ax.axhline(5, color="grey", linestyle=":", label="aim: 5x")
+    ax.set_xlabel("triangles")
+    ax.set_ylabel("llvmpipe ms / ours ms")
+    ax.set_title(f"ours' speed-up over llvmpipe (1024x768, Lambert, {n} threads)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, a.out, "speedup_llvmpipe.png")
+
+    # ms per frame against resolution (the phantom, Lambert).
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    res = [r for r in rows if timing(r) and r["scene"] == "phantom" and r["features"] == "lambert"
+           and 124000 < r["triangles"] < 125000 and (r["backend"] != "ours" or r["threads"] == n)]
+    for backend in COLORS:
+        pts = sorted((r["width"] * r["height"] / 1e6, r["ms_median"]) for r in res if r["backend"] == backend)
+        if len(pts) > 1:
+            ax.plot(*zip(*pts), marker="o", color=COLORS[backend], label=backend)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("megapixels (640x480 .. 3840x2160)")
+    ax.set_ylabel("ms per frame")
+    ax.set_title("the phantom (124,366 triangles), Lambert")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, a.out, "ms_vs_resolution.png")
+
+    # Threads and ISA (ours alone).
+    ti = [r for r in rows if r["backend"] == "ours" and r["features"] == "lambert" and r["width"] == 1024
+          and r["phase"] == "frame"]
+    isas = [i for i in ("scalar", "sse4", "avx2", "avx512") if any(r["isa"] == i for r in ti)]
+    for scene in ("phantom", "sphere"):
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for isa in isas:
+            pts = sorted({r["threads"]: 1000 / r["ms_median"] for r in ti if r["isa"] == isa and r["scene"] == scene}.items())
+            if len(pts) > 1:
+                ax.plot(*zip(*pts), marker="o", label=isa)
+        tri = next((r["triangles"] for r in ti if r["scene"] == scene), 0)
+        ax.set_xlabel("threads")
+        ax.set_ylabel("frames per second")
+        ax.set_title(f"ours: thread scaling, {scene} ({tri:,} triangles)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+        save(fig, a.out, f"threads_{scene}.png")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    width = 0.38
+    for k, scene in enumerate(("phantom", "sphere")):
+        vals = []
+        for isa in isas:
+            m = [r["mtri_per_s"] for r in ti if r["isa"] == isa and r["scene"] == scene and r["threads"] == n]
+            vals.append(m[0] if m else 0)
+        ax.bar([i + (k - 0.5) * width for i in range(len(isas))], vals, width, label=scene)
+    ax.set_xticks(range(len(isas)))
+    ax.set_xticklabels(isas)
+    ax.set_ylabel("million triangles per second")
+    ax.set_title(f"ours per ISA, {n} threads, 1024x768, Lambert")
+    ax.legend(fontsize=8)
+    save(fig, a.out, "isa.png")
+    write_tables(rows, n, os.path.join(a.out, "tables.md"))
+    return 0
+
+
+def fmt_ms(r):
+    return f"{r['ms_median']:.2f} ({r['ms_min']:.2f}-{r['ms_max']:.2f})"
+
+
+def write_tables(rows, n, path):
+    t = [r for r in rows if timing(r)]
+    lines = []
+
+    def peers_table(title, groups, key_name, key):
+        lines.append(f"### {title}\n")
+        lines.append(f"| {key_name} | triangles | ours ms | llvmpipe ms | Embree trace ms | softpipe ms "
+                     "| ours Mtri/s | llvmpipe Mtri/s | ours / llvmpipe | ours / Embree |")
+        lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for g in groups:
+            rs = {r["backend"]: r for r in g}
+            o, l, e, s = rs.get("ours"), rs.get("llvmpipe"), rs.get("embree"), rs.get("softpipe")
+            if not o:
+                continue
+            lines.append("| {} | {:,} | {} | {} | {} | {} | {:.1f} | {} | {} | {} |".format(
+                key(o), o["triangles"], fmt_ms(o), fmt_ms(l) if l else "-", fmt_ms(e) if e else "-",
+                fmt_ms(s) if s else "-", o["mtri_per_s"], f"{l['mtri_per_s']:.2f}" if l else "-",
+                f"{l['ms_median'] / o['ms_median']:.1f}x" if l else "-",
+                f"{e['ms_median'] / o['ms_median']:.1f}x" if e else "-"))
+        lines.append("")
+
+    def groups_of(pred):
+        out = {}
+        for r in t:
+            if pred(r) and (r["backend"] != "ours" or r["threads"] == n):
+                out.setdefault((r["scene"], r["triangles"], r["width"], r["height"], r["features"]), []).append(r)
+        return [out[k] for k in sorted(out, key=lambda k: (k[0], k[1], k[2] * k[3], k[4]))]
+
+    std = lambda r: r["width"] == 1024 and r["height"] == 768 and r["features"] == "lambert"
+    peers_table("Triangle count: the phantom (1024x768, Lambert)",
+                groups_of(lambda r: std(r) and r["scene"] == "phantom"), "scene", lambda r: "phantom")
+    peers_table("Triangle count: spheres (1024x768, Lambert)",
+                groups_of(lambda r: std(r) and r["scene"] == "sphere"), "scene", lambda r: "sphere")
+    peers_table("Resolution: the phantom (124,366 triangles, Lambert)",
+                groups_of(lambda r: r["scene"] == "phantom" and r["features"] == "lambert" and 124000 < r["triangles"] < 125000),
+                "size", lambda r: f"{r['width']}x{r['height']}")
+    peers_table("Features: the phantom (124,366 triangles, 1024x768)",
+                groups_of(lambda r: r["scene"] == "phantom" and r["width"] == 1024 and 124000 < r["triangles"] < 125000),
+                "features", lambda r: r["features"])
+    peers_table("Real meshes (1024x768, Lambert)",
+                groups_of(lambda r: std(r) and r["scene"].endswith(".off")), "mesh", lambda r: os.path.basename(r["scene"]))
+
+    lines.append("### Threads and ISA: ours alone (1024x768, Lambert)\n")
+    lines.append("| scene | triangles | isa | threads | ms median (min-max) | Mtri/s | fps |")
+    lines.append("|---|---:|---|---:|---:|---:|---:|")
+    ti = [r for r in t if r["backend"] == "ours" and std(r)]
+    seen = set()
+    for r in sorted(ti, key=lambda r: (r["scene"], r["triangles"], ["scalar", "sse4", "avx2", "avx512"].index(r["isa"]), r["threads"])):
+        k = (r["scene"], r["triangles"], r["isa"], r["threads"])
+        if k in seen or r["scene"] not in ("phantom", "sphere") or r["triangles"] not in (124366, 1310722):
+            continue
+        seen.add(k)
+        lines.append(f"| {r['scene']} | {r['triangles']:,} | {r['isa']} | {r['threads']} | {fmt_ms(r)} | "
+                     f"{r['mtri_per_s']:.1f} | {1000 / r['ms_median']:.1f} |")
+    lines.append("")
+    lines.append("### Set-up and readback, apart\n")
+    lines.append("| backend | phase | scene | triangles | size | ms median (min-max) |")
+    lines.append("|---|---|---|---:|---|---:|")
+    for r in rows:
+        if r["phase"] in ("build", "readback") and r["features"] == "lambert" and r["scene"] == "phantom" \
+                and (r["triangles"] in (124366,) or r["triangles"] > 4000000):
+            lines.append(f"| {r['backend']} | {r['phase']} | {r['scene']} | {r['triangles']:,} | "
+                         f"{r['width']}x{r['height']} | {fmt_ms(r)} |")
+    lines.append("")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    print("wrote", path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
