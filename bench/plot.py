@@ -73,9 +73,16 @@ def main():
     rows = read(a.csv)
     os.makedirs(a.out, exist_ok=True)
     n = max(r["threads"] for r in rows if r["backend"] == "ours")
-    sweep = [r for r in rows if timing(r) and r["features"] == "lambert" and r["width"] == 1024
-             and r["height"] == 768 and r["scene"] in ("phantom", "sphere")
-             and (r["backend"] != "ours" or r["threads"] == n)]
+    order = ["scalar", "sse4", "avx2", "avx512"]
+    best = max((r["isa"] for r in rows if r["backend"] == "ours"), key=order.index)
+    sweep, seen = [], set()
+    for r in rows:  # the first row of each backend, scene and count (ours: all cores, best ISA)
+        key = (r["backend"], r["scene"], r["triangles"])
+        if timing(r) and r["features"] == "lambert" and r["width"] == 1024 and r["height"] == 768 \
+                and r["scene"] in ("phantom", "sphere") and key not in seen \
+                and (r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)):
+            seen.add(key)
+            sweep.append(r)
 
     # Mtri/s against triangle count.
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -113,8 +120,14 @@ def main():
 
     # ms per frame against resolution (the phantom, Lambert).
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    res = [r for r in rows if timing(r) and r["scene"] == "phantom" and r["features"] == "lambert"
-           and 124000 < r["triangles"] < 125000 and (r["backend"] != "ours" or r["threads"] == n)]
+    res, seen = [], set()
+    for r in rows:
+        key = (r["backend"], r["width"], r["height"])
+        if timing(r) and r["scene"] == "phantom" and r["features"] == "lambert" and key not in seen \
+                and 124000 < r["triangles"] < 125000 \
+                and (r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)):
+            seen.add(key)
+            res.append(r)
     for backend in COLORS:
         pts = sorted((r["width"] * r["height"] / 1e6, r["ms_median"]) for r in res if r["backend"] == backend)
         if len(pts) > 1:

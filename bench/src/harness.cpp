@@ -350,13 +350,14 @@ Headline headline(const std::vector<Row>& rows) {
     if (r.triangles < 100000)
       continue; // a capped (tiny) run is not the headline
     h.triangles = r.triangles;
-    if (r.backend == "ours" && r.phase == "frame" && r.threads == 2)
+    // The first rows that match: the headline group's, measured side by side.
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 2 && h.oursFps == 0)
       h.oursFps = 1000.0 / r.msMedian, h.oursMs = r.msMedian;
-    if (r.backend == "ours" && r.phase == "frame" && r.threads == 1)
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 1 && h.ours1Fps == 0)
       h.ours1Fps = 1000.0 / r.msMedian;
-    if (r.backend == "llvmpipe" && r.phase == "frame")
+    if (r.backend == "llvmpipe" && r.phase == "frame" && h.llvmpipeFps == 0)
       h.llvmpipeFps = 1000.0 / r.msMedian;
-    if (r.backend == "embree" && r.phase == "trace")
+    if (r.backend == "embree" && r.phase == "trace" && h.embreeTraceMs == 0)
       h.embreeTraceMs = r.msMedian;
   }
   h.found = h.oursFps > 0 && h.ours1Fps > 0 && h.llvmpipeFps > 0 && h.embreeTraceMs > 0;
