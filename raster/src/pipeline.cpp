@@ -25,7 +25,7 @@ double msSince(Clock::time_point t0) {
 }
 
 constexpr uint32_t kTrianglesPerChunk = 4096;
-constexpr size_t kVerticesPerChunk = 16384;
+constexpr size_t kVerticesPerChunk = 4096;
 
 void validate(const DrawCall& d, size_t index) {
   auto fail = [&](const std::string& why) {
@@ -102,22 +102,31 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     // vertex
     auto t0 = Clock::now();
     m.vertices.resize(draws.size());
+    struct VertexChunk {
+      uint32_t draw;
+      size_t first, last;
+    };
+    std::vector<VertexChunk> vchunks;
     for (size_t di = 0; di < draws.size(); ++di) {
       const DrawCall& d = draws[di];
       TransformedVertices& tv = m.vertices[di];
       const size_t n = d.positions.size();
       tv.clip.resize(n);
       tv.outcodes.resize(n);
-      // Distances only where the draw has user planes (else the vector stays empty).
-      tv.planeDistances.assign(d.clipPlaneMask ? n * kMaxClipPlanes : 0, 0.0f);
+      // Distances only where the draw has user planes (else the vector stays empty); every
+      // one is written by transformVertices.
+      tv.planeDistances.resize(d.clipPlaneMask ? n * kMaxClipPlanes : 0);
       tv.windowXY.resize(n);
       tv.windowZW.resize(n);
-      tbb::parallel_for(size_t(0), (n + kVerticesPerChunk - 1) / kVerticesPerChunk, [&](size_t c) {
-        transformVertices(d, vp, c * kVerticesPerChunk, std::min(n, (c + 1) * kVerticesPerChunk),
-                          tv);
-      });
+      for (size_t f = 0; f < n; f += kVerticesPerChunk)
+        vchunks.push_back({static_cast<uint32_t>(di), f, std::min(n, f + kVerticesPerChunk)});
       stats.submitted += d.indices.size() / 3;
     }
+    // One parallel loop over the chunks of every draw.
+    tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
+      const VertexChunk& ch = vchunks[c];
+      transformVertices(draws[ch.draw], vp, ch.first, ch.last, m.vertices[ch.draw]);
+    });
     stats.ms.vertex = msSince(t0);
 
     // clip
@@ -150,12 +159,17 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     const size_t nChunks = chunks.size();
     m.setupParts.resize(nChunks);
     std::vector<SetupCounts> setupCounts(nChunks);
-    tbb::parallel_for(size_t(0), nChunks, [&](size_t c) {
-      m.setupParts[c].clear();
-      const ClipOutput& part = m.clipParts[c];
-      setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, m.setupParts[c],
-                     setupCounts[c]);
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, nChunks, 1),
+        [&](const tbb::blocked_range<size_t>& range) {
+          for (size_t c = range.begin(); c != range.end(); ++c) {
+            m.setupParts[c].clear();
+            const ClipOutput& part = m.clipParts[c];
+            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, m.setupParts[c],
+                           setupCounts[c]);
+          }
+        },
+        tbb::simple_partitioner());
     uint64_t culled = 0;
     for (const SetupCounts& c : setupCounts)
       culled += c.culled;
@@ -183,6 +197,11 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     // rasterise -> depth -> shade, tile by tile
     t0 = Clock::now();
     std::vector<uint64_t> written(tiles, 0);
+    std::vector<glm::vec3> lights(draws.size()); // each draw's light, normalised once
+    for (size_t di = 0; di < draws.size(); ++di) {
+      const float l = glm::length(draws[di].state.lightDirection);
+      lights[di] = l > 0.0f ? draws[di].state.lightDirection / l : glm::vec3(0.0f);
+    }
     tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
       const int tx = static_cast<int>(tile % grid.tilesX),
                 ty = static_cast<int>(tile / grid.tilesX);
@@ -204,8 +223,7 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
             if (!d.uvs.empty())
               in.uvs[k] = d.uvs[idx[k]];
           }
-          const float l = glm::length(d.state.lightDirection);
-          in.light = l > 0.0f ? d.state.lightDirection / l : glm::vec3(0.0f);
+          in.light = lights[t.draw];
           in.primitiveId = d.primitiveBase + t.triangle;
           written[tile] += m.kernel(t, in, rect, fb);
         }

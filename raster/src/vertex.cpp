@@ -63,8 +63,10 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
     code |= (c.z > c.w) ? kFar : 0u;
     code |= !(c.w >= kMinW) ? kPositiveW : 0u; // also catches a NaN w
     for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
-      if (!(draw.clipPlaneMask & (1u << i)))
+      if (!(draw.clipPlaneMask & (1u << i))) {
+        out.planeDistances[v * kMaxClipPlanes + i] = 0.0f; // a disabled plane: 0, as ever
         continue;
+      }
       const glm::vec4& pl = planes[i];
       const float d = pl.x * p.x + pl.y * p.y + pl.z * p.z + pl.w;
       out.planeDistances[v * kMaxClipPlanes + i] = d;
