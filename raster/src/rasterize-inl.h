@@ -75,7 +75,10 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
       // Pixel centres relative to the triangle's reference point, exactly.
       const int rx = bx - t.minX, ry = by - t.minY;
 
-      for (int p = 0; p < kBlockPixels; p += N) {
+      // Only the lane groups that hold rows of the bounding box (small triangles cover a
+      // few rows of their block); the rows outside would have an empty mask anyway.
+      const int pFirst = ly0 * kBlockSize / N * N, pEnd = ly1 * kBlockSize;
+      for (int p = pFirst; p < pEnd; p += N) {
         const VI lane = hn::Add(iota, hn::Set(di, p));
         const VI dx = hn::And(lane, hn::Set(di, kBlockSize - 1));
         const VI dy = hn::ShiftRight<3>(lane);
