@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <thread>
 
 #include <bench/harness.h>
 #include <fmt/format.h>
-#include <limits>
 #include <malloc.h>
 #include <unistd.h>
 
@@ -239,7 +239,7 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
         raster::Framebuffer* fb = targets.back().get();
         raster::Rasterizer* ras = rasterizers.back().get();
         r->frame = [fb, ras, &draws] {
-          fb->clear();
+          ras->clear(*fb);
           ras->draw(*fb, draws);
         };
       } else if (b.name == "llvmpipe" || b.name == "softpipe") {

@@ -3,6 +3,7 @@
 // Work is split into chunks of fixed size, independent of the thread count, and the
 // chunks' outputs are joined in chunk order, so every stage sees the triangles in
 // submission order whatever the number of threads: the output is the same for all.
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -87,6 +88,18 @@ Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
 Rasterizer::~Rasterizer() = default;
 Rasterizer::Rasterizer(Rasterizer&&) noexcept = default;
 Rasterizer& Rasterizer::operator=(Rasterizer&&) noexcept = default;
+
+void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
+  const size_t rowPixels = static_cast<size_t>(fb.blocksX()) * kBlockPixels;
+  impl_->arena.execute([&] {
+    tbb::parallel_for(0, fb.blocksY(), [&](int by) {
+      const size_t first = static_cast<size_t>(by) * rowPixels;
+      std::fill_n(fb.colorData() + first, rowPixels, rgba);
+      std::fill_n(fb.depthData() + first, rowPixels, depth);
+      std::fill_n(fb.primData() + first, rowPixels, kNoPrimitive);
+    });
+  });
+}
 
 FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
   using namespace detail;

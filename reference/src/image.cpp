@@ -30,8 +30,8 @@ Image renderOurs(const scene::FrameSpec& frame, const raster::RasterOptions& opt
 Image renderOurs(const scene::FrameSpec& frame, std::span<const raster::DrawCall> draws,
                  const raster::RasterOptions& options, raster::FrameStats* stats) {
   raster::Framebuffer fb(frame.width, frame.height);
-  fb.clear(raster::packRgba8(0, 0, 0, 255), 1.0f);
   raster::Rasterizer rasterizer(options);
+  rasterizer.clear(fb, raster::packRgba8(0, 0, 0, 255), 1.0f);
   const raster::FrameStats s = rasterizer.draw(fb, draws);
   if (stats)
     *stats = s;

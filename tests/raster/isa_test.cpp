@@ -148,3 +148,24 @@ TEST_CASE("malformed draw calls are refused before anything is drawn", "[raster]
   textured.state.shading = Shading::Textured; // no texture, no coordinates
   REQUIRE_THROWS_AS(r.draw(fb, std::span(&textured, 1)), std::invalid_argument);
 }
+
+TEST_CASE("Rasterizer::clear equals Framebuffer::clear for any thread count", "[raster]") {
+  for (int threads : {1, 2, 3})
+    for (auto [w, h] : {std::pair{1, 1}, {13, 7}, {640, 480}, {1023, 769}}) {
+      raster::Framebuffer a(w, h), b(w, h);
+      // Something drawn first, so that the clear has work to do.
+      for (raster::Framebuffer* f : {&a, &b}) {
+        const size_t n = static_cast<size_t>(f->blocksX()) * f->blocksY() * raster::kBlockPixels;
+        std::fill_n(f->colorData(), n, 7u);
+        std::fill_n(f->depthData(), n, 0.5f);
+        std::fill_n(f->primData(), n, 3u);
+      }
+      a.clear(raster::packRgba8(1, 2, 3, 4), 0.25f);
+      raster::Rasterizer r({.isa = raster::Isa::Scalar, .threads = threads});
+      r.clear(b, raster::packRgba8(1, 2, 3, 4), 0.25f);
+      const size_t n = static_cast<size_t>(a.blocksX()) * a.blocksY() * raster::kBlockPixels;
+      CHECK(std::equal(a.colorData(), a.colorData() + n, b.colorData()));
+      CHECK(std::equal(a.depthData(), a.depthData() + n, b.depthData()));
+      CHECK(std::equal(a.primData(), a.primData() + n, b.primData()));
+    }
+}

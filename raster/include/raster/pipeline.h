@@ -57,6 +57,10 @@ public:
   // without a texture).
   FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws);
 
+  // Framebuffer::clear with the rasteriser's threads (rows of blocks in parallel): the
+  // same result.
+  void clear(Framebuffer& fb, uint32_t rgba = packRgba8(0, 0, 0, 255), float depth = 1.0f);
+
 private:
   RasterOptions options_;
   struct Impl;
