@@ -158,7 +158,15 @@ public:
     info_.version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     program_ = link(kVertexShader, kFragmentShader);
     idProgram_ = link(kIdVertexShader, kIdFragmentShader);
+    auto loc = [&](const char* name) { return glGetUniformLocation(program_, name); };
+    uniforms_ = {loc("mode"),  loc("hasNormals"), loc("color"),
+                 loc("light"), loc("ambient"),    loc("tex")};
   }
+  // The shading program's uniforms, looked up once.
+  struct Uniforms {
+    GLint mode, hasNormals, color, light, ambient, tex;
+  };
+  const Uniforms& uniforms() const { return uniforms_; }
   GlDriver driver() const { return driver_; }
   const GlInfo& info() const { return info_; }
   GLuint program() const { return program_; }
@@ -169,17 +177,22 @@ public:
   }
 
 private:
+  // Throws with the info log when a shader did not compile or a program did not link.
+  template <class GetIv, class GetLog>
+  static void check(GLuint object, GLenum status, GetIv getiv, GetLog getLog, const char* what) {
+    GLint ok = 0;
+    getiv(object, status, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      getLog(object, sizeof log, nullptr, log);
+      fail(fmt::format("{}: {}", what, log));
+    }
+  }
   static GLuint compile(GLenum type, const char* src) {
     const GLuint s = glCreateShader(type);
     glShaderSource(s, 1, &src, nullptr);
     glCompileShader(s);
-    GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {};
-      glGetShaderInfoLog(s, sizeof log, nullptr, log);
-      fail(fmt::format("shader does not compile: {}", log));
-    }
+    check(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, "shader does not compile");
     return s;
   }
   static GLuint link(const char* vertex, const char* fragment) {
@@ -196,13 +209,7 @@ private:
     glLinkProgram(p);
     glDeleteShader(vs);
     glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(p, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {};
-      glGetProgramInfoLog(p, sizeof log, nullptr, log);
-      fail(fmt::format("program does not link: {}", log));
-    }
+    check(p, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, "program does not link");
     return p;
   }
 
@@ -211,6 +218,7 @@ private:
   EGLContext context_ = EGL_NO_CONTEXT;
   GlInfo info_;
   GLuint program_ = 0, idProgram_ = 0;
+  Uniforms uniforms_{};
 };
 
 std::mutex contextMutex;
@@ -352,8 +360,8 @@ void GlRenderer::Impl::setUp() {
 
   const GLuint prog = ctx.program();
   glUseProgram(prog);
-  glUniform1i(glGetUniformLocation(prog, "tex"), 0);
-  glUniform1f(glGetUniformLocation(prog, "ambient"), f.ambient);
+  glUniform1i(ctx.uniforms().tex, 0);
+  glUniform1f(ctx.uniforms().ambient, f.ambient);
   glActiveTexture(GL_TEXTURE0);
 
   // The paper's projection set-up.
@@ -365,78 +373,75 @@ void GlRenderer::Impl::setUp() {
   checkGl("setting up the projection");
 }
 
+namespace {
+
+// Vertex attribute `index` from `buffer` (`size` floats per vertex), or the constant
+// (0, 0, 0, 1) when the item has no such array.
+void attribute(GLuint index, GLuint buffer, GLint size) {
+  if (!buffer) {
+    glDisableVertexAttribArray(index);
+    glVertexAttrib4f(index, 0, 0, 0, 1);
+    return;
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  glEnableVertexAttribArray(index);
+  glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, 0, nullptr);
+}
+
+} // namespace
+
 void GlRenderer::Impl::pass(bool ids) {
   const projection::Viewing& v = f.site.viewing;
-  const GLuint prog = ctx.program();
-  auto loc = [&](const char* name) { return glGetUniformLocation(prog, name); };
-  glColorMask(ids || f.colorWrites, ids || f.colorWrites, ids || f.colorWrites,
-              ids || f.colorWrites);
-  {
-    glClearColor(ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, ids ? 1.0f : 0.0f, 1.0f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    for (size_t i = 0; i < f.items.size(); ++i) {
-      const scene::FrameItem& it = f.items[i];
-      const Buffers& b = bufs[i];
-      glMatrixMode(GL_MODELVIEW);
-      glLoadIdentity();
-      glMultMatrixd(&v.viewFromWorld[0][0]);
-      glMultMatrixd(&it.worldFromObject[0][0]);
-      for (int k = 0; k < 8; ++k)
-        glDisable(GL_CLIP_PLANE0 + k);
-      for (size_t k = 0; k < it.planes.size() && k < 8; ++k) {
-        glClipPlane(GL_CLIP_PLANE0 + static_cast<GLenum>(k), &it.planes[k][0]);
-        glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
-      }
-      glDepthMask(it.background ? GL_FALSE : GL_TRUE);
-      if (ids) {
-        glUseProgram(ctx.idProgram());
-        glDisableVertexAttribArray(1);
-        glDisableVertexAttribArray(2);
-        glBindBuffer(GL_ARRAY_BUFFER, b.triPos);
-        glEnableVertexAttribArray(0);
-        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glBindBuffer(GL_ARRAY_BUFFER, b.triId);
-        glEnableVertexAttribArray(3);
-        glVertexAttribIPointer(3, 1, GL_UNSIGNED_INT, 0, nullptr);
-        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(it.mesh->indices.size()));
-        glDisableVertexAttribArray(3);
-        continue;
-      }
-      glUseProgram(prog);
-      const int mode = it.shading == raster::Shading::Flat       ? 0
-                       : it.shading == raster::Shading::Textured ? 2
-                                                                 : 1;
-      glUniform1i(loc("mode"), mode);
-      glUniform1i(loc("hasNormals"), b.nrm != 0);
-      glUniform4f(loc("color"), it.color.r, it.color.g, it.color.b, it.color.a);
-      const glm::vec3 l = glm::normalize(glm::vec3(it.lightObject));
-      glUniform3f(loc("light"), l.x, l.y, l.z);
-      glBindBuffer(GL_ARRAY_BUFFER, b.pos);
-      glEnableVertexAttribArray(0);
-      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-      if (b.nrm) {
-        glBindBuffer(GL_ARRAY_BUFFER, b.nrm);
-        glEnableVertexAttribArray(1);
-        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-      } else {
-        glDisableVertexAttribArray(1);
-        glVertexAttrib3f(1, 0, 0, 0);
-      }
-      if (b.uv) {
-        glBindBuffer(GL_ARRAY_BUFFER, b.uv);
-        glEnableVertexAttribArray(2);
-        glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-      } else {
-        glDisableVertexAttribArray(2);
-        glVertexAttrib2f(2, 0, 0);
-      }
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.idx);
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(it.mesh->indices.size()), GL_UNSIGNED_INT,
-                     nullptr);
+  const Context::Uniforms& u = ctx.uniforms();
+  const GLboolean colors = ids || f.colorWrites;
+  glColorMask(colors, colors, colors, colors);
+  const float clear = ids ? 1.0f : 0.0f; // ids: kNoPrimitive
+  glClearColor(clear, clear, clear, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  for (size_t i = 0; i < f.items.size(); ++i) {
+    const scene::FrameItem& it = f.items[i];
+    const Buffers& b = bufs[i];
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glMultMatrixd(&v.viewFromWorld[0][0]);
+    glMultMatrixd(&it.worldFromObject[0][0]);
+    for (int k = 0; k < 8; ++k)
+      glDisable(GL_CLIP_PLANE0 + k);
+    for (size_t k = 0; k < it.planes.size() && k < 8; ++k) {
+      glClipPlane(GL_CLIP_PLANE0 + static_cast<GLenum>(k), &it.planes[k][0]);
+      glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
     }
-    checkGl("drawing");
+    glDepthMask(it.background ? GL_FALSE : GL_TRUE);
+    if (ids) {
+      glUseProgram(ctx.idProgram());
+      attribute(1, 0, 3);
+      attribute(2, 0, 2);
+      attribute(0, b.triPos, 3);
+      glBindBuffer(GL_ARRAY_BUFFER, b.triId);
+      glEnableVertexAttribArray(3);
+      glVertexAttribIPointer(3, 1, GL_UNSIGNED_INT, 0, nullptr);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(it.mesh->indices.size()));
+      glDisableVertexAttribArray(3);
+      continue;
+    }
+    glUseProgram(ctx.program());
+    const int mode = it.shading == raster::Shading::Flat       ? 0
+                     : it.shading == raster::Shading::Textured ? 2
+                                                               : 1;
+    glUniform1i(u.mode, mode);
+    glUniform1i(u.hasNormals, b.nrm != 0);
+    glUniform4f(u.color, it.color.r, it.color.g, it.color.b, it.color.a);
+    const glm::vec3 l = glm::normalize(glm::vec3(it.lightObject));
+    glUniform3f(u.light, l.x, l.y, l.z);
+    attribute(0, b.pos, 3);
+    attribute(1, b.nrm, 3);
+    attribute(2, b.uv, 2);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.idx);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(it.mesh->indices.size()), GL_UNSIGNED_INT,
+                   nullptr);
   }
+  checkGl("drawing");
 }
 
 GlRenderer::GlRenderer(const scene::FrameSpec& frame, GlDriver driver) {
