@@ -8,6 +8,8 @@
 
 #include <reference/compare.h>
 
+#include "compose.h"
+
 namespace reference {
 
 size_t Coverage::count(PixelClass c) const {
@@ -209,12 +211,7 @@ void addItem(const scene::FrameSpec& f, const scene::FrameItem& it, const glm::d
 } // namespace
 
 Coverage classify(const scene::FrameSpec& f) {
-  const projection::Viewing& v = f.site.viewing;
-  // The oracles' own composition of the projection library's values.
-  const glm::dmat4 clipFromWorld =
-      f.site.keystone.matrix *
-      projection::frustumMatrix(v.nearLeft, v.nearRight, v.nearBottom, v.nearTop, v.near, v.far) *
-      v.viewFromWorld;
+  const glm::dmat4 clipFromWorld = detail::clipFromWorld(f.site);
   const size_t n = static_cast<size_t>(f.width) * f.height;
   Candidates front(n), back(n);
   for (const scene::FrameItem& it : f.items)

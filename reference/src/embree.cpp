@@ -9,6 +9,7 @@
 
 #include <reference/embree.h>
 
+#include "compose.h"
 #include "shading.h"
 
 namespace reference {
@@ -30,6 +31,7 @@ struct Layer {
   const scene::FrameItem* item = nullptr;
   std::vector<dvec3> world;
   std::vector<dvec4> planes; // world space, keep dot >= 0
+  dmat4 clipFromObject{1.0};
 };
 
 void check(RTCDevice dev, const char* what) {
@@ -69,6 +71,7 @@ struct EmbreeCaster::Impl {
     for (const scene::FrameItem& it : f.items) {
       Layer l;
       l.item = &it;
+      l.clipFromObject = clipFromWorld_ * it.worldFromObject;
       for (const glm::vec3& p : it.mesh->positions)
         l.world.push_back(dvec3(it.worldFromObject * dvec4(dvec3(p), 1.0)));
       const dmat4 objectFromWorld = glm::inverse(it.worldFromObject);
@@ -122,6 +125,7 @@ private:
 
   const scene::FrameSpec& frame_;
   int threads_ = 0;
+  dmat4 clipFromWorld_ = detail::clipFromWorld(frame_.site);
   RTCDevice device_ = nullptr;
   std::vector<Layer> layers_;
   RTCScene front_ = nullptr, back_ = nullptr;
@@ -155,11 +159,7 @@ BaryDerivatives baryDerivatives(const dvec4 c[3], dvec2 ndc, int W, int H) {
 
 Image EmbreeCaster::Impl::render() const {
   const scene::FrameSpec& f = frame_;
-  const projection::Viewing& v = f.site.viewing;
-  const dmat4 clipFromWorld =
-      f.site.keystone.matrix *
-      projection::frustumMatrix(v.nearLeft, v.nearRight, v.nearBottom, v.nearTop, v.near, v.far) *
-      v.viewFromWorld;
+  const dmat4& clipFromWorld = clipFromWorld_;
   const dmat4 worldFromClip = glm::inverse(clipFromWorld);
   const int W = f.width, H = f.height;
   Image img(W, H);
@@ -226,11 +226,10 @@ Image EmbreeCaster::Impl::render() const {
           const std::vector<glm::vec2>& uv = *it.uvs;
           const dvec2 t0(uv[tri[0]]), t1(uv[tri[1]]), t2(uv[tri[2]]);
           const dvec2 st = b0 * t0 + b1 * t1 + b2 * t2;
-          const dmat4 clipFromObject = clipFromWorld * it.worldFromObject;
           const std::vector<glm::vec3>& P = it.mesh->positions;
-          const dvec4 cv[3] = {clipFromObject * dvec4(dvec3(P[tri[0]]), 1.0),
-                               clipFromObject * dvec4(dvec3(P[tri[1]]), 1.0),
-                               clipFromObject * dvec4(dvec3(P[tri[2]]), 1.0)};
+          const dvec4 cv[3] = {l.clipFromObject * dvec4(dvec3(P[tri[0]]), 1.0),
+                               l.clipFromObject * dvec4(dvec3(P[tri[1]]), 1.0),
+                               l.clipFromObject * dvec4(dvec3(P[tri[2]]), 1.0)};
           const BaryDerivatives d = baryDerivatives(cv, ndc, W, H);
           const raster::Texture& tex = *f.texture;
           const double Wt = tex.levels[0].width, Ht = tex.levels[0].height;
