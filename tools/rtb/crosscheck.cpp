@@ -72,9 +72,9 @@ CrosscheckResult crosscheck(const scene::FrameSpec& frame, const CrosscheckReque
   r.coverage = reference::classify(frame);
   r.ours = reference::renderOurs(frame, {.isa = req.isa, .threads = req.threads});
   if (req.embree)
-    r.oracles.push_back({"embree", {}, reference::renderEmbree(frame)});
+    r.oracles.push_back({"embree", 1, {}, reference::renderEmbree(frame)});
   if (req.gl)
-    r.oracles.push_back({"gl", {}, reference::renderGl(frame, req.glDriver)});
+    r.oracles.push_back({"gl", 2, {}, reference::renderGl(frame, req.glDriver)});
   r.ok = true;
   ordered_json oracles = ordered_json::object();
   const reference::Coverage& cov = r.coverage;
@@ -85,8 +85,7 @@ CrosscheckResult crosscheck(const scene::FrameSpec& frame, const CrosscheckReque
       cov.count(reference::PixelClass::Full), cov.count(reference::PixelClass::None),
       cov.count(reference::PixelClass::Partial), reference::kEdgeBand);
   for (OracleResult& o : r.oracles) {
-    const int snapping = o.name == "gl" ? 2 : 1;
-    o.comparison = reference::compare(frame, cov, r.ours, o.image, snapping);
+    o.comparison = reference::compare(frame, cov, r.ours, o.image, o.snapping);
     const reference::Comparison& c = o.comparison;
     r.ok = r.ok && c.ok();
     ordered_json j = comparisonJson(o);
@@ -134,9 +133,8 @@ CrosscheckResult runCrosscheck(const CrosscheckRequest& req) {
     for (const OracleResult& o : r.oracles) {
       scene::writeRgba8(out.temp(o.name + ".png"), frame.width, frame.height,
                         o.image.rgbaTopDown());
-      scene::writeRgba8(
-          out.temp("diff_" + o.name + ".png"), frame.width, frame.height,
-          reference::diffImage(r.coverage, r.ours, o.image, frame, o.name == "gl" ? 2 : 1));
+      scene::writeRgba8(out.temp("diff_" + o.name + ".png"), frame.width, frame.height,
+                        reference::diffImage(r.coverage, r.ours, o.image, frame, o.snapping));
     }
     std::ofstream(out.temp("crosscheck.json")) << r.report.dump(2) << "\n";
     out.commit();

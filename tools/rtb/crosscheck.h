@@ -27,6 +27,7 @@ struct CrosscheckRequest {
 
 struct OracleResult {
   std::string name; // "embree" or "gl"
+  int snapping = 1; // renderers of the pair that snap to the sub-pixel grid (GL: 2)
   reference::Comparison comparison;
   reference::Image image;
 };

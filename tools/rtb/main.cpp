@@ -24,6 +24,7 @@
 
 namespace {
 
+constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 
 struct UsageError : std::runtime_error {
@@ -189,18 +190,10 @@ int main(int argc, char** argv) {
             driver == "llvmpipe" ? reference::GlDriver::Llvmpipe : reference::GlDriver::Softpipe;
       else
         throw UsageError("--gl-driver " + driver + ": expected llvmpipe or softpipe");
-      rtb::CrosscheckResult r;
-      try {
-        r = rtb::runCrosscheck(cross);
-      } catch (const projection::InputError&) {
-        throw;
-      } catch (const std::runtime_error& e) {
-        std::cerr << "rtb crosscheck: " << e.what() << "\n";
-        return 1;
-      }
+      const rtb::CrosscheckResult r = rtb::runCrosscheck(cross);
       std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
       if (!r.ok)
-        return 1;
+        return kExitFailed;
     }
     if (benchCmd->parsed()) {
       if (int(quick) + int(headlineOnly) + int(full) > 1)
@@ -216,16 +209,7 @@ int main(int argc, char** argv) {
         benchReq.shardCount = n;
       }
       benchReq.progress = !noProgress;
-      std::string text;
-      try {
-        text = rtb::runBench(benchReq);
-      } catch (const projection::InputError&) {
-        throw;
-      } catch (const std::runtime_error& e) {
-        std::cerr << "rtb bench: " << e.what() << "\n";
-        return 1;
-      }
-      std::cout << text << "\n";
+      std::cout << rtb::runBench(benchReq) << "\n";
     }
     if (textureCmd->parsed()) {
       const std::vector<uint32_t> t = scene::wovenTexture(textureSize);
@@ -254,6 +238,10 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "rtb: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    // Not the input: an oracle or the machine (no EGL device, Embree failing).
+    std::cerr << "rtb " << app.get_subcommands().front()->get_name() << ": " << e.what() << "\n";
+    return kExitFailed;
   }
   return 0;
 }
