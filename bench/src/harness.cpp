@@ -114,9 +114,11 @@ Row rowOf(const Group& g, const scene::FrameSpec& f, const Backend& b, const std
 // One backend configuration drawing the group's frame.
 struct Runner {
   Backend backend;
-  std::function<void()> frame;
+  std::string phase = "frame";    // what `frame` times ("trace" for the ray caster)
+  std::function<void()> frame;    // owns what it draws with
+  std::function<void()> readback; // GL: the read-back, timed apart after the rounds
   std::vector<double> ms;
-  std::vector<Row> extra; // build, readback
+  std::vector<Row> extra; // rows measured apart (the BVH build, the read-back)
 };
 
 void progressBar(size_t done, size_t total, const std::string& what, bool enabled) {
@@ -215,51 +217,42 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
   const bool bar = o.progress && ::isatty(2);
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
-    Group sized = g;
-    if (sized.triangles == 0)
-      sized.triangles = 1; // mesh files: their own count
-    const scene::FrameSpec f = frameOf(sized, o.maxTriangles);
+    const scene::FrameSpec f = frameOf(g, o.maxTriangles);
     progressBar(
         gi, groups.size(),
         fmt::format("{} {} {}x{} {}", g.scene, f.primitives(), f.width, f.height, g.features), bar);
     // Set up every configuration of the group, timing what is set up once.
-    std::vector<std::unique_ptr<Runner>> runners;
-    std::vector<std::unique_ptr<raster::Framebuffer>> targets;
-    std::vector<std::unique_ptr<raster::Rasterizer>> rasterizers;
-    std::vector<std::unique_ptr<reference::GlRenderer>> gls;
-    std::vector<std::unique_ptr<reference::EmbreeCaster>> casters;
-    const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
+    const auto draws = std::make_shared<const std::vector<raster::DrawCall>>(scene::drawCalls(f));
+    std::vector<Runner> runners;
     for (const Backend& b : g.backends) {
-      auto r = std::make_unique<Runner>();
-      r->backend = b;
+      Runner r;
+      r.backend = b;
       if (b.name == "ours") {
-        targets.push_back(std::make_unique<raster::Framebuffer>(f.width, f.height));
-        rasterizers.push_back(std::make_unique<raster::Rasterizer>(
-            raster::RasterOptions{.isa = b.isa, .threads = b.threads}));
-        raster::Framebuffer* fb = targets.back().get();
-        raster::Rasterizer* ras = rasterizers.back().get();
-        r->frame = [fb, ras, &draws] {
+        auto fb = std::make_shared<raster::Framebuffer>(f.width, f.height);
+        auto ras = std::make_shared<raster::Rasterizer>(
+            raster::RasterOptions{.isa = b.isa, .threads = b.threads});
+        r.frame = [fb, ras, draws] {
           ras->clear(*fb);
-          ras->draw(*fb, draws);
+          ras->draw(*fb, *draws);
         };
       } else if (b.name == "llvmpipe" || b.name == "softpipe") {
-        gls.push_back(std::make_unique<reference::GlRenderer>(
-            f,
-            b.name == "llvmpipe" ? reference::GlDriver::Llvmpipe : reference::GlDriver::Softpipe));
-        reference::GlRenderer* gl = gls.back().get();
-        r->frame = [gl] { gl->draw(); };
+        auto gl = std::make_shared<reference::GlRenderer>(f, b.name == "llvmpipe"
+                                                                 ? reference::GlDriver::Llvmpipe
+                                                                 : reference::GlDriver::Softpipe);
+        r.frame = [gl] { gl->draw(); };
+        r.readback = [gl, img = std::make_shared<reference::Image>()] { gl->readColorDepth(*img); };
       } else if (b.name == "embree") {
         std::vector<double> build;
+        std::shared_ptr<reference::EmbreeCaster> caster;
         for (int k = 0; k < (f.primitives() < 500000 ? 3 : 1); ++k) {
+          caster.reset();
           const auto t0 = Clock::now();
-          casters.push_back(std::make_unique<reference::EmbreeCaster>(f, b.threads));
+          caster = std::make_shared<reference::EmbreeCaster>(f, b.threads);
           build.push_back(msSince(t0));
-          if (casters.size() > 1)
-            casters.erase(casters.begin());
         }
-        r->extra.push_back(rowOf(g, f, b, "build", build));
-        reference::EmbreeCaster* c = casters.back().get();
-        r->frame = [c] { (void)c->render(); };
+        r.extra.push_back(rowOf(g, f, b, "build", build));
+        r.phase = "trace";
+        r.frame = [caster] { (void)caster->render(); };
       } else {
         throw std::invalid_argument("bench: unknown backend " + b.name);
       }
@@ -267,34 +260,30 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
     }
     // Rounds: every configuration one frame per round.
     for (int round = 0; round < o.warmup + o.frames; ++round)
-      for (auto& r : runners) {
+      for (Runner& r : runners) {
         // Every frame starts from a quiet machine: the threads of the previous one (TBB's
         // spinning workers, llvmpipe's rasteriser threads) have gone to sleep.
         std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
         const auto t0 = Clock::now();
-        r->frame();
+        r.frame();
         const double ms = msSince(t0);
         if (round >= o.warmup)
-          r->ms.push_back(ms);
+          r.ms.push_back(ms);
       }
-    // GL readback, apart.
-    size_t glIndex = 0;
-    for (auto& r : runners)
-      if (r->backend.name == "llvmpipe" || r->backend.name == "softpipe") {
-        reference::GlRenderer* gl = gls[glIndex++].get();
-        reference::Image img;
+    // GL read-back, apart.
+    for (Runner& r : runners)
+      if (r.readback) {
         std::vector<double> ms;
         for (int k = 0; k < 3; ++k) {
           const auto t0 = Clock::now();
-          gl->readColorDepth(img);
+          r.readback();
           ms.push_back(msSince(t0));
         }
-        r->extra.push_back(rowOf(g, f, r->backend, "readback", ms));
+        r.extra.push_back(rowOf(g, f, r.backend, "readback", ms));
       }
-    for (auto& r : runners) {
-      const std::string phase = r->backend.name == "embree" ? "trace" : "frame";
-      std::vector<Row> out = {rowOf(g, f, r->backend, phase, r->ms)};
-      out.insert(out.end(), r->extra.begin(), r->extra.end());
+    for (const Runner& r : runners) {
+      std::vector<Row> out = {rowOf(g, f, r.backend, r.phase, r.ms)};
+      out.insert(out.end(), r.extra.begin(), r.extra.end());
       for (const Row& row : out) {
         rows.push_back(row);
         if (onRow)
