@@ -124,30 +124,17 @@ std::vector<uint8_t> diffImage(const Coverage& cov, const Image& ours, const Ima
     for (int x = 0; x < W; ++x) {
       const size_t i = static_cast<size_t>(y) * W + x;
       const PixelResult r = judge(f, cov, ours, oracle, i, snapping);
-      uint8_t rgb[3];
-      switch (r.verdict) {
-      case Verdict::Agree: {
+      // In the order of Verdict: agree (replaced by ours' dimmed grey), PARTIAL, coverage,
+      // depth, colour, textured colour.
+      static constexpr uint8_t kColors[][3] = {{0, 0, 0},     {140, 140, 140}, {255, 0, 0},
+                                               {255, 230, 0}, {255, 0, 255},   {0, 200, 255}};
+      uint8_t rgb[3] = {kColors[int(r.verdict)][0], kColors[int(r.verdict)][1],
+                        kColors[int(r.verdict)][2]};
+      if (r.verdict == Verdict::Agree) {
         const uint32_t c = ours.color[i];
         const int luma =
             (int(c & 0xFF) * 3 + int((c >> 8) & 0xFF) * 6 + int((c >> 16) & 0xFF)) / 10;
         rgb[0] = rgb[1] = rgb[2] = static_cast<uint8_t>(luma / 3);
-        break;
-      }
-      case Verdict::Partial:
-        rgb[0] = rgb[1] = rgb[2] = 140;
-        break;
-      case Verdict::Coverage:
-        rgb[0] = 255, rgb[1] = 0, rgb[2] = 0;
-        break;
-      case Verdict::Depth:
-        rgb[0] = 255, rgb[1] = 230, rgb[2] = 0;
-        break;
-      case Verdict::Color:
-        rgb[0] = 255, rgb[1] = 0, rgb[2] = 255;
-        break;
-      case Verdict::TexturedOver8:
-        rgb[0] = 0, rgb[1] = 200, rgb[2] = 255;
-        break;
       }
       uint8_t* o = &out[(static_cast<size_t>(H - 1 - y) * W + x) * 4];
       o[0] = rgb[0], o[1] = rgb[1], o[2] = rgb[2], o[3] = 255;
