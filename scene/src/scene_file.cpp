@@ -24,20 +24,14 @@ std::string objectNames() {
 } // namespace
 
 std::optional<Material> materialNamed(std::string_view name) {
-  const auto& objects = phantomObjects();
-  auto of = [&](PhantomObject o) { return objects[static_cast<size_t>(o)].material; };
-  if (name == "bone")
-    return of(PhantomObject::Skull);
-  if (name == "ribs")
-    return of(PhantomObject::Chest);
-  if (name == "dried_skin")
-    return of(PhantomObject::Skin);
-  if (name == "linen")
-    return of(PhantomObject::Linen);
-  if (name == "liver")
-    return of(PhantomObject::Liver);
-  if (name == "heart")
-    return of(PhantomObject::Heart);
+  // Each named material is that of a phantom object.
+  static constexpr std::pair<std::string_view, PhantomObject> kNamed[] = {
+      {"bone", PhantomObject::Skull},      {"ribs", PhantomObject::Chest},
+      {"dried_skin", PhantomObject::Skin}, {"linen", PhantomObject::Linen},
+      {"liver", PhantomObject::Liver},     {"heart", PhantomObject::Heart}};
+  for (const auto& [n, o] : kNamed)
+    if (n == name)
+      return phantomObjects()[static_cast<size_t>(o)].material;
   return std::nullopt;
 }
 
