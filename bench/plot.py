@@ -31,7 +31,7 @@ def read(paths):
     for p in paths:
         with open(p, newline="") as f:
             for r in csv.DictReader(f):
-                for k in ("triangles", "width", "height", "threads"):
+                for k in ("triangles", "width", "height", "threads", "group"):
                     r[k] = int(r[k])
                 for k in ("ms_median", "ms_min", "ms_max", "mtri_per_s", "mpix_per_s"):
                     r[k] = float(r[k])
@@ -44,12 +44,37 @@ def timing(r):
     return r["phase"] in ("frame", "trace")
 
 
-def by_backend(rows):
-    out = {}
+def first_group(rows, keep, key):
+    """The rows that `keep` accepts, each key taken from the first group that has it, so that
+    what one plot or table row compares was measured side by side in one group."""
+    chosen = {}
     for r in rows:
-        key = r["backend"]
-        out.setdefault(key, []).append(r)
-    return out
+        if keep(r):
+            chosen.setdefault(key(r), r["group"])
+    return [r for r in rows if keep(r) and chosen[key(r)] == r["group"]]
+
+
+def thread_groups(rows):
+    """The groups that measure ours alone in several configurations (threads x ISA)."""
+    ours, others = {}, set()
+    for r in rows:
+        if r["backend"] == "ours" and r["phase"] == "frame" and r["features"] == "lambert":
+            ours[r["group"]] = ours.get(r["group"], 0) + 1
+        elif r["backend"] != "ours":
+            others.add(r["group"])
+    return {g for g, count in ours.items() if count > 1 and g not in others}
+
+
+def finish(fig, ax, out, name, xlabel, ylabel, title, logy=True, grid="both"):
+    ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which=grid, alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, out, name)
 
 
 def save(fig, out, name):
@@ -75,14 +100,11 @@ def main():
     n = max(r["threads"] for r in rows if r["backend"] == "ours")
     order = ["scalar", "sse4", "avx2", "avx512"]
     best = max((r["isa"] for r in rows if r["backend"] == "ours"), key=order.index)
-    sweep, seen = [], set()
-    for r in rows:  # the first row of each backend, scene and count (ours: all cores, best ISA)
-        key = (r["backend"], r["scene"], r["triangles"])
-        if timing(r) and r["features"] == "lambert" and r["width"] == 1024 and r["height"] == 768 \
-                and r["scene"] in ("phantom", "sphere") and key not in seen \
-                and (r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)):
-            seen.add(key)
-            sweep.append(r)
+    main = lambda r: r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)
+    sweep = first_group(rows, lambda r: timing(r) and main(r) and r["features"] == "lambert"
+                        and r["width"] == 1024 and r["height"] == 768
+                        and r["scene"] in ("phantom", "sphere"),
+                        lambda r: (r["scene"], r["triangles"]))
 
     # Mtri/s against triangle count.
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -92,14 +114,8 @@ def main():
         if pts:
             ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
                     linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("triangles")
-    ax.set_ylabel("million triangles per second")
-    ax.set_title(f"1024x768, Lambert, {n} threads (Embree: trace)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, a.out, "mtri_vs_triangles.png")
+    finish(fig, ax, a.out, "mtri_vs_triangles.png", "triangles", "million triangles per second",
+           f"1024x768, Lambert, {n} threads (Embree: trace)")
 
     # Speed-up over llvmpipe.
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -109,41 +125,24 @@ def main():
         pts = sorted((t, lp[t] / ours[t]) for t in ours if t in lp)
         if pts:
             ax.plot(*zip(*pts), marker=marker, label=scene)
-    ax.set_xscale("log")
     ax.axhline(5, color="grey", linestyle=":", label="aim: 5x")
-    ax.set_xlabel("triangles")
-    ax.set_ylabel("llvmpipe ms / ours ms")
-    ax.set_title(f"ours' speed-up over llvmpipe (1024x768, Lambert, {n} threads)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, a.out, "speedup_llvmpipe.png")
+    finish(fig, ax, a.out, "speedup_llvmpipe.png", "triangles", "llvmpipe ms / ours ms",
+           f"ours' speed-up over llvmpipe (1024x768, Lambert, {n} threads)", logy=False)
 
     # ms per frame against resolution (the phantom, Lambert).
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    res, seen = [], set()
-    for r in rows:
-        key = (r["backend"], r["width"], r["height"])
-        if timing(r) and r["scene"] == "phantom" and r["features"] == "lambert" and key not in seen \
-                and 124000 < r["triangles"] < 125000 \
-                and (r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)):
-            seen.add(key)
-            res.append(r)
+    res = first_group(rows, lambda r: timing(r) and main(r) and r["scene"] == "phantom"
+                      and r["features"] == "lambert" and 124000 < r["triangles"] < 125000,
+                      lambda r: (r["width"], r["height"]))
     for backend in COLORS:
         pts = sorted((r["width"] * r["height"] / 1e6, r["ms_median"]) for r in res if r["backend"] == backend)
         if len(pts) > 1:
             ax.plot(*zip(*pts), marker="o", color=COLORS[backend], label=backend)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("megapixels (640x480 .. 3840x2160)")
-    ax.set_ylabel("ms per frame")
-    ax.set_title("the phantom (124,366 triangles), Lambert")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, a.out, "ms_vs_resolution.png")
+    finish(fig, ax, a.out, "ms_vs_resolution.png", "megapixels (640x480 .. 3840x2160)",
+           "ms per frame", "the phantom (124,366 triangles), Lambert")
 
     # Threads and ISA (ours alone).
-    ti = [r for r in rows if r["backend"] == "ours" and r["features"] == "lambert" and r["width"] == 1024
-          and r["phase"] == "frame"]
+    ti = [r for r in rows if r["group"] in thread_groups(rows)]
     isas = [i for i in ("scalar", "sse4", "avx2", "avx512") if any(r["isa"] == i for r in ti)]
     for scene in ("phantom", "sphere"):
         fig, ax = plt.subplots(figsize=(6, 4))
@@ -201,12 +200,19 @@ def write_tables(rows, n, path):
                 f"{e['ms_median'] / o['ms_median']:.1f}x" if e else "-"))
         lines.append("")
 
+    threads = thread_groups(rows)
+    order = ["scalar", "sse4", "avx2", "avx512"]
+    best = max((r["isa"] for r in rows if r["backend"] == "ours"), key=order.index)
+
     def groups_of(pred):
+        """One table row per group: the rows that were measured side by side."""
         out = {}
         for r in t:
-            if pred(r) and (r["backend"] != "ours" or r["threads"] == n):
-                out.setdefault((r["scene"], r["triangles"], r["width"], r["height"], r["features"]), []).append(r)
-        return [out[k] for k in sorted(out, key=lambda k: (k[0], k[1], k[2] * k[3], k[4]))]
+            if pred(r) and r["group"] not in threads \
+                    and (r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)):
+                out.setdefault(r["group"], []).append(r)
+        return sorted(out.values(), key=lambda g: (g[0]["scene"], g[0]["triangles"],
+                                                   g[0]["width"] * g[0]["height"], g[0]["features"]))
 
     std = lambda r: r["width"] == 1024 and r["height"] == 768 and r["features"] == "lambert"
     peers_table("Triangle count: the phantom (1024x768, Lambert)",
@@ -225,13 +231,8 @@ def write_tables(rows, n, path):
     lines.append("### Threads and ISA: ours alone (1024x768, Lambert)\n")
     lines.append("| scene | triangles | isa | threads | ms median (min-max) | Mtri/s | fps |")
     lines.append("|---|---:|---|---:|---:|---:|---:|")
-    ti = [r for r in t if r["backend"] == "ours" and std(r)]
-    seen = set()
-    for r in sorted(ti, key=lambda r: (r["scene"], r["triangles"], ["scalar", "sse4", "avx2", "avx512"].index(r["isa"]), r["threads"])):
-        k = (r["scene"], r["triangles"], r["isa"], r["threads"])
-        if k in seen or r["scene"] not in ("phantom", "sphere") or r["triangles"] not in (124366, 1310722):
-            continue
-        seen.add(k)
+    ti = [r for r in t if r["group"] in threads]
+    for r in sorted(ti, key=lambda r: (r["scene"], order.index(r["isa"]), r["threads"])):
         lines.append(f"| {r['scene']} | {r['triangles']:,} | {r['isa']} | {r['threads']} | {fmt_ms(r)} | "
                      f"{r['mtri_per_s']:.1f} | {1000 / r['ms_median']:.1f} |")
     lines.append("")

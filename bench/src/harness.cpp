@@ -108,6 +108,7 @@ Row rowOf(const Group& g, const scene::FrameSpec& f, const Backend& b, const std
   r.mtriPerS = double(r.triangles) / (r.msMedian * 1e3);
   r.mpixPerS = double(r.width) * r.height / (r.msMedian * 1e3);
   r.samples = static_cast<int>(ms.size());
+  r.group = g.id;
   return r;
 }
 
@@ -133,6 +134,12 @@ void progressBar(size_t done, size_t total, const std::string& what, bool enable
   std::fflush(stderr);
 }
 
+std::vector<Group> numbered(std::vector<Group> groups) {
+  for (size_t i = 0; i < groups.size(); ++i)
+    groups[i].id = static_cast<int>(i);
+  return groups;
+}
+
 } // namespace
 
 std::vector<Group> headlineSweep() {
@@ -141,7 +148,7 @@ std::vector<Group> headlineSweep() {
                 {"ours", 2, raster::bestIsa()},
                 {"llvmpipe", cores(), raster::Isa::Scalar},
                 {"embree", 2, raster::Isa::Scalar}};
-  return {g};
+  return numbered({g});
 }
 
 std::vector<Group> quickSweep() {
@@ -154,7 +161,7 @@ std::vector<Group> quickSweep() {
                     {"llvmpipe", cores(), raster::Isa::Scalar},
                     {"softpipe", 1, raster::Isa::Scalar}};
   s.push_back(small);
-  return s;
+  return numbered(std::move(s));
 }
 
 std::vector<Group> fullSweep() {
@@ -194,7 +201,7 @@ std::vector<Group> fullSweep() {
   for (const char* m :
        {"bunny00.off", "head.off", "femur.off", "elephant.off", "cow.off", "fandisk.off"})
     s.push_back({std::string(".cache/meshes/") + m, 0, 1024, 768, "lambert", peers(1u << 16)});
-  return s;
+  return numbered(std::move(s));
 }
 
 std::vector<Group> shard(const std::vector<Group>& groups, int index, int count) {
@@ -297,13 +304,14 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
 
 std::string csvHeader() {
   return "backend,scene,triangles,width,height,threads,isa,features,ms_median,ms_min,ms_max,"
-         "mtri_per_s,mpix_per_s,phase,samples";
+         "mtri_per_s,mpix_per_s,phase,samples,group";
 }
 
 std::string csvLine(const Row& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{}", r.backend,
-                     r.scene, r.triangles, r.width, r.height, r.threads, r.isa, r.features,
-                     r.msMedian, r.msMin, r.msMax, r.mtriPerS, r.mpixPerS, r.phase, r.samples);
+  return fmt::format("{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},{},{},{}",
+                     r.backend, r.scene, r.triangles, r.width, r.height, r.threads, r.isa,
+                     r.features, r.msMedian, r.msMin, r.msMax, r.mtriPerS, r.mpixPerS, r.phase,
+                     r.samples, r.group);
 }
 
 nlohmann::ordered_json machine() {
@@ -332,21 +340,25 @@ nlohmann::ordered_json machine() {
 Headline headline(const std::vector<Row>& rows) {
   Headline h;
   const Group g = headlineSweep().front();
+  int group = -1;
   for (const Row& r : rows) {
     if (r.scene != g.scene || r.features != g.features || r.width != g.width ||
         r.height != g.height)
       continue;
     if (r.triangles < 100000)
       continue; // a capped (tiny) run is not the headline
+    if (h.triangles == 0)
+      group = r.group; // the first matching group: its rows were measured side by side
+    if (r.group != group)
+      continue;
     h.triangles = r.triangles;
-    // The first rows that match: the headline group's, measured side by side.
-    if (r.backend == "ours" && r.phase == "frame" && r.threads == 2 && h.oursFps == 0)
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 2)
       h.oursFps = 1000.0 / r.msMedian, h.oursMs = r.msMedian;
-    if (r.backend == "ours" && r.phase == "frame" && r.threads == 1 && h.ours1Fps == 0)
+    if (r.backend == "ours" && r.phase == "frame" && r.threads == 1)
       h.ours1Fps = 1000.0 / r.msMedian;
-    if (r.backend == "llvmpipe" && r.phase == "frame" && h.llvmpipeFps == 0)
+    if (r.backend == "llvmpipe" && r.phase == "frame")
       h.llvmpipeFps = 1000.0 / r.msMedian;
-    if (r.backend == "embree" && r.phase == "trace" && h.embreeTraceMs == 0)
+    if (r.backend == "embree" && r.phase == "trace")
       h.embreeTraceMs = r.msMedian;
   }
   h.found = h.oursFps > 0 && h.ours1Fps > 0 && h.llvmpipeFps > 0 && h.embreeTraceMs > 0;

@@ -37,6 +37,7 @@ struct Group {
   int width = 1024, height = 768;
   std::string features = "lambert";
   std::vector<Backend> backends;
+  int id = 0; // the group's place in its sweep (kept by shard: rows of shards stay apart)
 };
 
 struct Row {
@@ -48,11 +49,12 @@ struct Row {
   double msMedian = 0, msMin = 0, msMax = 0;
   double mtriPerS = 0, mpixPerS = 0; // triangles and image pixels per second at the median
   int samples = 0;
+  int group = 0; // Group::id: rows measured side by side, in the same rounds
 };
 
 struct Options {
   int frames = 7, warmup = 2;
-  int pauseMs = 20; // before every frame, untimed
+  int pauseMs = 20;          // before every frame, untimed
   uint64_t maxTriangles = 0; // > 0: caps every budget (tiny runs in tests)
   int shardIndex = 0, shardCount = 1;
   bool progress = true; // a progress bar on standard error when it is a terminal
