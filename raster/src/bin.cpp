@@ -18,8 +18,10 @@ void binTriangles(const TriangleSetup* tris, uint32_t first, uint32_t last, cons
         if (!single) {
           // The pixel centres of the tile within the bounding box: reject the tile if
           // an edge function is negative at the corner where it is largest.
-          const int x0 = std::max(tx * ts, t.minX), x1 = std::min(tx * ts + ts - 1, t.maxX);
-          const int y0 = std::max(ty * ts, t.minY), y1 = std::min(ty * ts + ts - 1, t.maxY);
+          const int x0 = std::max(tx * ts, int(t.minX)),
+                    x1 = std::min(tx * ts + ts - 1, int(t.maxX));
+          const int y0 = std::max(ty * ts, int(t.minY)),
+                    y1 = std::min(ty * ts + ts - 1, int(t.maxY));
           bool rejected = false;
           for (int e = 0; e < 3 && !rejected; ++e) {
             const int64_t fx = t.A[e] > 0 ? x1 : x0, fy = t.B[e] > 0 ? y1 : y0;

@@ -222,24 +222,32 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
                           std::min(fb.width(), (tx + 1) * grid.tileSize),
                           std::min(fb.height(), (ty + 1) * grid.tileSize)};
       ShadeInputs in{};
-      for (size_t c = 0; c < nChunks; ++c)
-        for (uint32_t i : m.bins[c][tile]) {
-          const TriangleSetup& t = m.setupParts[c][i];
-          const DrawCall& d = draws[t.draw];
+      for (size_t c = 0; c < nChunks; ++c) {
+        const std::vector<uint32_t>& bin = m.bins[c][tile];
+        if (bin.empty())
+          continue;
+        const TriangleSetup* setups = m.setupParts[c].data();
+        const DrawCall& d = draws[m.clipParts[c].draw]; // one draw per chunk
+        in.state = &d.state;
+        in.hasColors = !d.colors.empty();
+        in.hasNormals = !d.normals.empty();
+        const bool hasUvs = !d.uvs.empty();
+        in.light = lights[m.clipParts[c].draw];
+        for (uint32_t i : bin) {
+          const TriangleSetup& t = setups[i];
           const uint32_t* idx = &d.indices[3 * size_t(t.triangle)];
-          in.state = &d.state;
-          in.hasNormals = !d.normals.empty();
           for (int k = 0; k < 3; ++k) {
-            in.colors[k] = d.colors.empty() ? d.state.color : d.colors[idx[k]];
+            if (in.hasColors)
+              in.colors[k] = d.colors[idx[k]];
             if (in.hasNormals)
               in.normals[k] = d.normals[idx[k]];
-            if (!d.uvs.empty())
+            if (hasUvs)
               in.uvs[k] = d.uvs[idx[k]];
           }
-          in.light = lights[t.draw];
           in.primitiveId = d.primitiveBase + t.triangle;
           written[tile] += m.kernel(t, in, rect, fb);
         }
+      }
     });
     for (uint64_t w : written)
       stats.pixelsShaded += w;

@@ -32,8 +32,8 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
   using VI = hn::Vec<decltype(di)>;
   const int N = static_cast<int>(hn::Lanes(d));
 
-  const int x0 = std::max(t.minX, rect.x0), x1 = std::min(t.maxX + 1, rect.x1);
-  const int y0 = std::max(t.minY, rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
+  const int x0 = std::max(int(t.minX), rect.x0), x1 = std::min(t.maxX + 1, rect.x1);
+  const int y0 = std::max(int(t.minY), rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
   if (x0 >= x1 || y0 >= y1)
     return 0;
   const DrawState& s = *in.state;

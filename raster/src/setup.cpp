@@ -53,11 +53,19 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
   const int64_t minXs = std::min({X[0], X[1], X[2]}), maxXs = std::max({X[0], X[1], X[2]});
   const int64_t minYs = std::min({Y[0], Y[1], Y[2]}), maxYs = std::max({Y[0], Y[1], Y[2]});
   constexpr int64_t kHalf = kSubPixels / 2;
-  // Pixel i has its centre at sub-pixel (i + 1/2) 2^8: the first and last centres inside.
-  s.minX = static_cast<int32_t>(std::max<int64_t>(floorDivSub(minXs - kHalf + kSubPixels - 1), 0));
-  s.maxX = static_cast<int32_t>(std::min<int64_t>(floorDivSub(maxXs - kHalf), vp.width - 1));
-  s.minY = static_cast<int32_t>(std::max<int64_t>(floorDivSub(minYs - kHalf + kSubPixels - 1), 0));
-  s.maxY = static_cast<int32_t>(std::min<int64_t>(floorDivSub(maxYs - kHalf), vp.height - 1));
+  // Pixel i has its centre at sub-pixel (i + 1/2) 2^8: the first and last centres inside,
+  // clamped to the target (an empty range stays empty; int16 holds every clamped value).
+  auto firstCentre = [](int64_t lo, int size) {
+    return static_cast<int16_t>(
+        std::clamp<int64_t>(floorDivSub(lo - kHalf + kSubPixels - 1), 0, size));
+  };
+  auto lastCentre = [](int64_t hi, int size) {
+    return static_cast<int16_t>(std::clamp<int64_t>(floorDivSub(hi - kHalf), -1, size - 1));
+  };
+  s.minX = firstCentre(minXs, vp.width);
+  s.maxX = lastCentre(maxXs, vp.width);
+  s.minY = firstCentre(minYs, vp.height);
+  s.maxY = lastCentre(maxYs, vp.height);
   if (s.minX > s.maxX || s.minY > s.maxY)
     return false; // covers no pixel centre
   for (int e = 0; e < 3; ++e) {
@@ -114,7 +122,6 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
     }
     if (!kept)
       continue;
-    s.draw = in.draw;
     s.triangle = r.triangle;
     out.push_back(s);
   }

@@ -24,14 +24,14 @@ struct Bary {
 };
 
 // GL's perspective-correct interpolation: b_i = (b_i / w) / (1 / w), both planes
-// linear in screen space. The planes are built from each vertex's provenance, so a
-// clipped triangle interpolates its source triangle's attributes.
+// linear in screen space (one division: w, then two products). The planes are built from each
+// vertex's provenance, so a clipped triangle interpolates its source triangle's attributes.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE Bary<D> interpolateBary(D d, const TriangleSetup& t, V x, V y) {
-  const V oneOverW = evalPlane(d, t.invW, x, y);
+  const V w = hn::Div(hn::Set(d, 1.0f), evalPlane(d, t.invW, x, y));
   Bary<D> b;
-  b.b1 = hn::Div(evalPlane(d, t.baryOverW[0], x, y), oneOverW);
-  b.b2 = hn::Div(evalPlane(d, t.baryOverW[1], x, y), oneOverW);
+  b.b1 = hn::Mul(evalPlane(d, t.baryOverW[0], x, y), w);
+  b.b2 = hn::Mul(evalPlane(d, t.baryOverW[1], x, y), w);
   b.b0 = hn::Sub(hn::Sub(hn::Set(d, 1.0f), b.b1), b.b2);
   return b;
 }
@@ -212,6 +212,11 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.g = hn::Mul(c.g, hn::Set(d, s.color.g));
     c.b = hn::Mul(c.b, hn::Set(d, s.color.b));
     c.a = hn::Mul(c.a, hn::Set(d, s.color.a));
+  } else if (!in.hasColors) { // the draw's colour, exactly
+    c.r = hn::Set(d, s.color.r * 255.0f);
+    c.g = hn::Set(d, s.color.g * 255.0f);
+    c.b = hn::Set(d, s.color.b * 255.0f);
+    c.a = hn::Set(d, s.color.a * 255.0f);
   } else {
     c.r = hn::Mul(mix3(d, b, vc[0].r, vc[1].r, vc[2].r), k255);
     c.g = hn::Mul(mix3(d, b, vc[0].g, vc[1].g, vc[2].g), k255);

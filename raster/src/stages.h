@@ -112,12 +112,12 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
 struct TriangleSetup {
   int32_t A[3], B[3];
   int64_t K[3];
-  int32_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
+  int16_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
+                                  // to the target (at most 8192 pixels on a side)
   float depth[3];                 // window depth
   float invW[3];                  // 1 / w
   float baryOverW[2][3];          // b1 / w, b2 / w (source barycentrics)
-  uint32_t draw;
-  uint32_t triangle;
+  uint32_t triangle;              // in the draw of its chunk
 };
 
 struct SetupCounts {
@@ -140,10 +140,10 @@ void binTriangles(const TriangleSetup* tris, uint32_t first, uint32_t last, cons
 // rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
 struct ShadeInputs {
   const DrawState* state;
-  glm::vec4 colors[3];  // per vertex (the draw colour where the draw has none)
+  glm::vec4 colors[3];  // per vertex, when hasColors (else the draw's colour is used)
   glm::vec3 normals[3]; // per vertex, when hasNormals
-  glm::vec2 uvs[3];
-  bool hasNormals;
+  glm::vec2 uvs[3];     // per vertex, when the draw has them
+  bool hasColors, hasNormals;
   glm::vec3 light; // normalised
   uint32_t primitiveId;
 };
