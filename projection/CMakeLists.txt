@@ -8,6 +8,7 @@ add_library(projection
   src/viewing.cpp
   src/projector.cpp
   src/keystone.cpp
+  src/landing.cpp
   src/site.cpp
   src/toml_fields.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)

@@ -13,7 +13,8 @@ add_library(scene
   src/scene_file.cpp
   src/instance.cpp
   src/frame.cpp
-  src/image_io.cpp)
+  src/image_io.cpp
+  src/virtual_projector.cpp)
 target_include_directories(scene PUBLIC include)
 target_link_libraries(scene
   PUBLIC projection raster glm::glm

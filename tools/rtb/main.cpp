@@ -1,6 +1,7 @@
 // rtb: the software rasteriser research testbed's command line.
 //
-// Exit codes: 0 success; 1 a check failed (rtb crosscheck) or an oracle could not run;
+// Exit codes: 0 success; 1 a check failed (rtb crosscheck, rtb keystone) or an oracle could
+// not run;
 // 2 bad input (one line on stderr naming the file, the field or line, and what is wrong;
 // nothing written to stdout or to files).
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <rtb/bench.h>
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
+#include <rtb/keystone.h>
 #include <rtb/render.h>
 
 #include <projection/errors.h>
@@ -137,6 +139,17 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--shard", shardText, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
   benchCmd->add_flag("--no-progress", noProgress, "No progress bar");
 
+  rtb::KeystoneRequest keystone;
+  bool keystoneJson = false;
+  CLI::App* keystoneCmd = app.add_subcommand(
+      "keystone",
+      "Check where the projector lands the image, per keystone mode (docs/keystone.md)");
+  keystoneCmd->add_option("--site", keystone.site, "Site file (TOML); default: the built-in one");
+  keystoneCmd->add_option("--matrix", keystone.matrix,
+                          "Your own keystone matrix to check: JSON {\"matrix\": [4 rows of 4]}");
+  keystoneCmd->add_option("--out", keystone.outDir, "Output directory (default: out/keystone)");
+  keystoneCmd->add_flag("--json", keystoneJson, "Print keystone.json on standard output");
+
   std::string textureOut = "linen.png";
   int textureSize = 256;
   CLI::App* textureCmd =
@@ -192,6 +205,12 @@ int main(int argc, char** argv) {
         throw UsageError("--gl-driver " + driver + ": expected llvmpipe or softpipe");
       const rtb::CrosscheckResult r = rtb::runCrosscheck(cross);
       std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
+      if (!r.ok)
+        return kExitFailed;
+    }
+    if (keystoneCmd->parsed()) {
+      const rtb::KeystoneResult r = rtb::runKeystone(keystone);
+      std::cout << (keystoneJson ? r.report.dump(2) : r.summary) << "\n";
       if (!r.ok)
         return kExitFailed;
     }

@@ -1,0 +1,59 @@
+// Where the projector puts the image: the landing error of a keystone matrix.
+//
+// A point X of the window plane with window NDC q is drawn, in the frame the projector
+// shows, at projector NDC p = (K F T X).xy / (K F T X).w (only K's x, y and w rows
+// matter). The physical projector lights, from p, the point L(p) of the window plane
+// (ProjectorModel::litPoint). The landing error of X is |L(p) - X| on the window, in
+// millimetres, and |pixel(p) - pixel(p*)| in projector pixels, where p* is the
+// projector NDC whose light does pass through X. The bound of docs/keystone.md: 0.5 mm
+// and a quarter of a projector pixel everywhere on the window.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include <projection/matrix.h>
+#include <projection/projector.h>
+#include <projection/viewing.h>
+
+namespace projection {
+
+inline constexpr double kLandingBoundMm = 0.5;
+inline constexpr double kLandingBoundPx = 0.25;
+
+struct LandingPoint {
+  dvec2 q{0.0};        // window NDC
+  dvec3 target{0.0};   // the window point
+  dvec3 landed{0.0};   // where the projector puts it
+  dvec2 drawnAt{0.0};  // projector pixel the frame draws it at
+  dvec2 shouldBe{0.0}; // projector pixel whose light passes through target
+  double errorMm = 0.0, errorPx = 0.0;
+  bool shown = true; // drawnAt lies inside the projector image
+};
+
+struct LandingReport {
+  size_t samples = 0; // window points the projector can light (the others are left out)
+  size_t unlit = 0;   // window points outside the projector's image
+  size_t lost = 0;    // of the samples, drawn outside the projector image (not shown at all)
+  double maxMm = 0.0, meanMm = 0.0, maxPx = 0.0, meanPx = 0.0;
+  LandingPoint worst; // largest error in mm (a lost point counts first)
+  // Within both bounds at every sample, none lost, and at least one sample.
+  bool withinBound() const {
+    return samples > 0 && lost == 0 && maxMm <= kLandingBoundMm && maxPx <= kLandingBoundPx;
+  }
+};
+
+// Where K puts window point q (K acts on clip = F T X, F T the viewing's matrices).
+LandingPoint landingOf(const dmat4& K, const Viewing& v, const ProjectorModel& p, const dvec2& q);
+
+// landingOf over an n x m grid of window NDC covering [-1, 1]^2, edges included.
+LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorModel& p,
+                             int columns = 129, int rows = 97);
+
+// K with its z row replaced by the near-exact row (docs/projection.md): the same x, y
+// and w rows, hence the same landing, but the window plane stays at NDC z = -1, so that
+// a pattern drawn there is never clipped whatever K's own z row does to depth.
+// Throws SetupError naming `field` when K is not a usable keystone (analyseKeystone).
+dmat4 withNearExactZRow(const dmat4& K, const Viewing& v, const std::string& field);
+
+} // namespace projection
