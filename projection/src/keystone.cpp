@@ -47,7 +47,8 @@ void requireViewerSide(const Viewing& v, const ProjectorModel& p) {
                                  height));
 }
 
-// Sets the z row of K (whose x, y, w rows are final) as `zRow` asks.
+} // namespace
+
 dmat4 withZRow(dmat4 K, ZRow zRow, const Viewing& v, const std::string& field) {
   setRow(K, 2, dvec4(0.0, 0.0, 1.0, 0.0)); // the paper's row, to measure g first
   const double c = analyseKeystone(K, v, field).gMin;
@@ -58,7 +59,28 @@ dmat4 withZRow(dmat4 K, ZRow zRow, const Viewing& v, const std::string& field) {
   return K;
 }
 
-} // namespace
+std::optional<DepthAt> depthAt(const dmat4& K, const Viewing& v, const dvec2& projectorNdc) {
+  const dmat3 G = glm::inverse(xywPart(K)); // projector NDC -> window NDC, homogeneous
+  const dvec3 qh = G * dvec3(projectorNdc, 1.0);
+  if (!(qh.z > 0.0))
+    return std::nullopt;
+  const dvec4 kz = row(K, 2);
+  const dvec2 q = dvec2(qh) / qh.z;
+  DepthAt a;
+  a.g = 1.0 / qh.z; // M (q, 1) = (p, 1) / qh.z
+  auto ndcZ = [&](double z) { return (kz.x * q.x + kz.y * q.y + kz.z * z + kz.w) / a.g; };
+  auto sourceZ = [&](double target) { // the NDC z before K that lands at `target`
+    return (target * a.g - kz.x * q.x - kz.y * q.y - kz.w) / kz.z;
+  };
+  a.nearNdc = ndcZ(-1.0);
+  a.farNdc = ndcZ(1.0);
+  a.rangeUsed = 0.5 * (a.farNdc - a.nearNdc);
+  a.effectiveNear = distanceAtNdcZ(sourceZ(-1.0), v.near, v.far);
+  a.effectiveFar = distanceAtNdcZ(sourceZ(1.0), v.near, v.far);
+  constexpr double kSlack = 1e-12;
+  a.clipsKept = a.nearNdc < -1.0 - kSlack || a.farNdc > 1.0 + kSlack;
+  return a;
+}
 
 std::string_view toString(KeystoneMode m) {
   switch (m) {
@@ -190,7 +212,6 @@ DepthEffect analyseKeystone(const dmat4& K, const Viewing& v, const std::string&
   const double det = glm::determinant(M);
   if (!std::isfinite(det) || std::abs(det) <= 1e-300)
     throw SetupError(field, "the keystone matrix is singular on (x, y, w)");
-  const dmat3 G = glm::inverse(M); // projector NDC -> window NDC, homogeneous
   const dvec4 kz = row(K, 2);
   if (!(kz.z > 0.0))
     throw SetupError(field,
@@ -202,36 +223,26 @@ DepthEffect analyseKeystone(const dmat4& K, const Viewing& v, const std::string&
   e.gMax = e.nearNdcMax = e.farNdcMax = e.rangeUsedMax = -std::numeric_limits<double>::infinity();
   e.effectiveNearMax = e.effectiveFarMax = -std::numeric_limits<double>::infinity();
   for (const dvec2& corner : kViewportCorners) {
-    const dvec3 qh = G * dvec3(corner, 1.0);
-    if (!(qh.z > 0.0))
+    const std::optional<DepthAt> a = depthAt(K, v, corner);
+    if (!a)
       throw SetupError(field, fmt::format("w' must stay > 0 over the whole viewport, but it does "
                                           "not at the projector corner ({:+g}, {:+g})",
                                           corner.x, corner.y));
-    const dvec2 q = dvec2(qh) / qh.z;
-    const double g = 1.0 / qh.z; // M (q, 1) = (p, 1) / qh.z
-    auto ndcZ = [&](double z) { return (kz.x * q.x + kz.y * q.y + kz.z * z + kz.w) / g; };
-    auto sourceZ = [&](double target) { // the NDC z before K that lands at `target`
-      return (target * g - kz.x * q.x - kz.y * q.y - kz.w) / kz.z;
-    };
-    const double zn = ndcZ(-1.0), zf = ndcZ(1.0);
-    const double en = distanceAtNdcZ(sourceZ(-1.0), v.near, v.far);
-    const double ef = distanceAtNdcZ(sourceZ(1.0), v.near, v.far);
-    e.gMin = std::min(e.gMin, g);
-    e.gMax = std::max(e.gMax, g);
-    e.nearNdcMin = std::min(e.nearNdcMin, zn);
-    e.nearNdcMax = std::max(e.nearNdcMax, zn);
-    e.farNdcMin = std::min(e.farNdcMin, zf);
-    e.farNdcMax = std::max(e.farNdcMax, zf);
-    e.rangeUsedMin = std::min(e.rangeUsedMin, 0.5 * (zf - zn));
-    e.rangeUsedMax = std::max(e.rangeUsedMax, 0.5 * (zf - zn));
-    e.effectiveNearMin = std::min(e.effectiveNearMin, en);
-    e.effectiveNearMax = std::max(e.effectiveNearMax, en);
-    e.effectiveFarMin = std::min(e.effectiveFarMin, ef);
-    e.effectiveFarMax = std::max(e.effectiveFarMax, ef);
+    e.gMin = std::min(e.gMin, a->g);
+    e.gMax = std::max(e.gMax, a->g);
+    e.nearNdcMin = std::min(e.nearNdcMin, a->nearNdc);
+    e.nearNdcMax = std::max(e.nearNdcMax, a->nearNdc);
+    e.farNdcMin = std::min(e.farNdcMin, a->farNdc);
+    e.farNdcMax = std::max(e.farNdcMax, a->farNdc);
+    e.rangeUsedMin = std::min(e.rangeUsedMin, a->rangeUsed);
+    e.rangeUsedMax = std::max(e.rangeUsedMax, a->rangeUsed);
+    e.effectiveNearMin = std::min(e.effectiveNearMin, a->effectiveNear);
+    e.effectiveNearMax = std::max(e.effectiveNearMax, a->effectiveNear);
+    e.effectiveFarMin = std::min(e.effectiveFarMin, a->effectiveFar);
+    e.effectiveFarMax = std::max(e.effectiveFarMax, a->effectiveFar);
+    e.clipsKeptGeometry = e.clipsKeptGeometry || a->clipsKept;
   }
   e.orderingKept = true; // kz.z > 0 and g > 0 were checked above
-  constexpr double kSlack = 1e-12;
-  e.clipsKeptGeometry = e.nearNdcMin < -1.0 - kSlack || e.farNdcMax > 1.0 + kSlack;
   return e;
 }
 

@@ -67,13 +67,4 @@ LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorMo
   return r;
 }
 
-dmat4 withNearExactZRow(const dmat4& K, const Viewing& v, const std::string& field) {
-  dmat4 k = K;
-  setRow(k, 2, dvec4(0.0, 0.0, 1.0, 0.0));
-  const double c = analyseKeystone(k, v, field).gMin;
-  setRow(k, 2, c * dvec4(0.0, 0.0, 1.0, 1.0) - row(k, 3)); // z' = c (z + w) - w'
-  analyseKeystone(k, v, field);
-  return k;
-}
-
 } // namespace projection

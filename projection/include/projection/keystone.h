@@ -54,7 +54,8 @@ struct PaperParameters {
   double scaleY = 1.0;         // (height/2) / (projector image half-height at distance D)
 };
 
-// What K does to depth, over the projector viewport (extremes occur at its corners).
+// What K does to depth, over the projector viewport (extremes occur at its corners: g is
+// 1 / (an affine function of projector NDC), the rest monotonic in g along each row).
 // "Distances" are eye-space depths along -n (the frustum's own measure), in metres;
 // +infinity when nothing limits depth on that side.
 struct DepthEffect {
@@ -99,6 +100,21 @@ dmat3 windowNdcFromProjectorNdc(const Viewing& v, const ProjectorModel& p);
 // the whole viewport; the z row must keep per-pixel ordering. Throws SetupError
 // naming `field` otherwise.
 DepthEffect analyseKeystone(const dmat4& K, const Viewing& v, const std::string& field);
+
+// What K does to depth at one projector pixel (projector NDC p): DepthEffect's
+// quantities there. Empty where w' <= 0.
+struct DepthAt {
+  double g = 1.0;                                 // w'/w
+  double nearNdc = -1.0, farNdc = 1.0;            // where the frustum's near and far planes land
+  double rangeUsed = 1.0;                         // 0.5 (farNdc - nearNdc)
+  double effectiveNear = 0.0, effectiveFar = 0.0; // distances clipped as near and far after K
+  bool clipsKept = false;                         // near or far lands outside [-1, 1]
+};
+std::optional<DepthAt> depthAt(const dmat4& K, const Viewing& v, const dvec2& projectorNdc);
+
+// K with its z row replaced as `zRow` says (its x, y and w rows unchanged). Throws
+// SetupError naming `field` when K is not usable (analyseKeystone).
+dmat4 withZRow(dmat4 K, ZRow zRow, const Viewing& v, const std::string& field);
 
 // Builds K. `projector` may be null only for KeystoneMode::None. `zRow` defaults to
 // defaultZRow(mode); PaperPrinted takes only its own row. Throws SetupError.

@@ -50,10 +50,4 @@ LandingPoint landingOf(const dmat4& K, const Viewing& v, const ProjectorModel& p
 LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorModel& p,
                              int columns = 129, int rows = 97);
 
-// K with its z row replaced by the near-exact row (docs/projection.md): the same x, y
-// and w rows, hence the same landing, but the window plane stays at NDC z = -1, so that
-// a pattern drawn there is never clipped whatever K's own z row does to depth.
-// Throws SetupError naming `field` when K is not a usable keystone (analyseKeystone).
-dmat4 withNearExactZRow(const dmat4& K, const Viewing& v, const std::string& field);
-
 } // namespace projection
