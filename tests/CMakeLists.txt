@@ -10,6 +10,7 @@ add_executable(rtb_tests
   projection/projector_test.cpp
   projection/keystone_test.cpp
   projection/site_test.cpp
+  projection/landing_test.cpp
   raster/fill_test.cpp
   raster/clip_test.cpp
   raster/interpolation_test.cpp
@@ -17,9 +18,11 @@ add_executable(rtb_tests
   scene/mesh_test.cpp
   scene/phantom_test.cpp
   scene/scene_file_test.cpp
+  scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
   tools/bench_cli_test.cpp
   tools/crosscheck_cli_test.cpp
+  tools/keystone_cli_test.cpp
   tools/explain_test.cpp
   tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,8 @@
 
 using namespace projection;
 using Catch::Matchers::WithinAbs;
+using testing::PaperGeometry;
+using testing::paperGeometry;
 
 namespace {
 
@@ -25,28 +27,6 @@ dvec2 eq13(double D, double alpha, double x, double y) {
 dvec2 applyXY(const dmat4& K, double x, double y) {
   const dvec4 c = K * dvec4(x, y, 0.0, 1.0);
   return dvec2(c.x, c.y) / c.w;
-}
-
-// A window on the table, a projector at its foot tilted by `tiltDeg` from the normal, its
-// optical axis through the window centre: the paper's own geometry (pure vertical tilt).
-struct PaperGeometry {
-  Viewing viewing;
-  Projector projector;
-};
-
-PaperGeometry paperGeometry(double tiltDeg, double D, double throwRatio) {
-  ViewingInput in;
-  in.window = Window{dvec3(0, 0, 0.8), dvec3(0, 0, 1), dvec3(0, 1, 0), 0.6, 1.6};
-  in.eye = dvec3(0.3, -1.5, 3.0);
-  in.farDistance = 10.0;
-  PaperGeometry g{computeViewing(in), {}};
-  const double a = tiltDeg * std::numbers::pi / 180.0;
-  g.projector.position = in.window.centre + D * dvec3(0.0, -std::sin(a), std::cos(a));
-  g.projector.lookAt = in.window.centre;
-  g.projector.upHint = dvec3(0, 1, 0); // image up runs along the table, away from the projector
-  g.projector.throwRatio = throwRatio;
-  g.projector.resolution = glm::ivec2(1024, 768);
-  return g;
 }
 
 } // namespace

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <projection/keystone.h>
@@ -90,6 +91,28 @@ inline RandomSetup randomSetup(std::mt19937_64& rng) {
       continue;
     }
   }
+}
+
+// A window on the table, a projector at its foot tilted by `tiltDeg` from the normal, its
+// optical axis through the window centre: the paper's own geometry (pure vertical tilt).
+struct PaperGeometry {
+  Viewing viewing;
+  Projector projector;
+};
+
+inline PaperGeometry paperGeometry(double tiltDeg, double D, double throwRatio) {
+  ViewingInput in;
+  in.window = Window{dvec3(0, 0, 0.8), dvec3(0, 0, 1), dvec3(0, 1, 0), 0.6, 1.6};
+  in.eye = dvec3(0.3, -1.5, 3.0);
+  in.farDistance = 10.0;
+  PaperGeometry g{computeViewing(in), {}};
+  const double a = tiltDeg * std::numbers::pi / 180.0;
+  g.projector.position = in.window.centre + D * dvec3(0.0, -std::sin(a), std::cos(a));
+  g.projector.lookAt = in.window.centre;
+  g.projector.upHint = dvec3(0, 1, 0); // image up runs along the table, away from the projector
+  g.projector.throwRatio = throwRatio;
+  g.projector.resolution = glm::ivec2(1024, 768);
+  return g;
 }
 
 inline double maxAbsDiff(const dmat4& a, const dmat4& b) {
