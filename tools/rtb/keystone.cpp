@@ -120,8 +120,10 @@ struct Field {
         const double x = values[static_cast<size_t>(j) * width + i];
         uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
         px[3] = 255;
+        // A field constant up to rounding is drawn in one colour.
+        const bool constant = !(hi - lo > 1e-9 * std::max(1.0, std::abs(hi)));
         if (std::isfinite(x))
-          ramp(hi > lo ? (x - lo) / (hi - lo) : 0.0, px);
+          ramp(constant ? 0.0 : (x - lo) / (hi - lo), px);
         else
           px[0] = px[1] = px[2] = 255; // no limit on that side: white
       }
