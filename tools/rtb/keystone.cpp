@@ -260,9 +260,16 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
   makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);
   const glm::ivec2 res = p.parameters().resolution;
-  const int winW = std::clamp(res.x, 256, 2048);
-  const int winH = std::max(1, static_cast<int>(std::lround(winW * v.height / v.width)));
+  // The image of the window: about the projector's width in pixels, neither side above
+  // 2048 (nor below 16), the window's aspect.
+  const double aspect = v.height / v.width;
+  const int winW = std::clamp(
+      static_cast<int>(std::min<double>(std::clamp(res.x, 256, 2048), 2048.0 / aspect)), 16, 2048);
+  const int winH = std::clamp(static_cast<int>(std::lround(winW * aspect)), 16, 2048);
   const scene::PatternMesh pattern = scene::dotPattern(v);
+  // The undistorted image of the window: the pattern drawn from the eye, no keystone.
+  const scene::GrayImage undistorted =
+      scene::renderFrame(pattern.mesh, v.clipFromView * v.viewFromWorld, glm::ivec2(winW, winH));
 
   nlohmann::ordered_json report;
   report["site"] = site.file;
@@ -293,6 +300,16 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     const scene::GrayImage frame = scene::renderFrame(pattern.mesh, clipFromWorld, res);
     const scene::GrayImage window = scene::simulateWindow(frame, v, p, winW, winH);
     const scene::PatternMeasure dots = scene::measurePattern(window, pattern, *c.K, v, p);
+    double diffSum = 0.0;
+    size_t diffOff = 0;
+    for (size_t k = 0; k < window.values.size(); ++k) {
+      const double e = std::abs(window.values[k] - undistorted.values[k]);
+      diffSum += e;
+      diffOff += e > 0.25;
+    }
+    const double diffMean = diffSum / static_cast<double>(window.values.size());
+    const double diffFraction =
+        static_cast<double>(diffOff) / static_cast<double>(window.values.size());
     const bool dotsOk = dots.missing == 0 && dots.maxMm <= projection::kLandingBoundMm &&
                         dots.maxPx <= projection::kLandingBoundPx;
     const bool ok = land.withinBound() && dotsOk;
@@ -317,15 +334,17 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
                  {"spacing_max_deviation_mm", dots.spacingMaxDeviationMm},
                  {"spacing_relative", dots.spacingRelative},
                  {"straightness_mm", dots.straightnessMm}};
+    // The table image against the undistorted image of the window (values 0..1).
+    m["image"] = {{"mean_difference", diffMean}, {"fraction_off", diffFraction}};
     m["files"] = {{"frame", "frame_" + c.name + ".png"},
                   {"window", "window_" + c.name + ".png"},
                   {"error_map", "landing_" + c.name + ".png"}};
     modes[c.name] = m;
-    lines += fmt::format("  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}{}\n", c.name,
-                         mm(land.maxMm), mm(land.meanMm), mm(land.maxPx),
+    lines += fmt::format("  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>7.2f}%{}\n",
+                         c.name, mm(land.maxMm), mm(land.meanMm), mm(land.maxPx),
                          dots.missing == dots.dots.size() ? "-" : mm(dots.maxMm),
                          mm(dots.spacingMaxDeviationMm), mm(dots.straightnessMm), dots.missing,
-                         c.name == result.checked ? "   <- checked" : "");
+                         100.0 * diffFraction, c.name == result.checked ? "   <- checked" : "");
 
     scene::writeRgba8(out.temp("frame_" + c.name + ".png"), frame.width, frame.height,
                       frame.toRgba8());
