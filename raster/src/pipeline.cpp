@@ -167,19 +167,33 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     }
     stats.ms.clip = msSince(t0);
 
-    // setup: chunk by chunk of the clipper's output, no copies in between
+    // setup and bin, chunk by chunk of the clipper's output, in one task per chunk so that
+    // binning reads the set-up triangles while they are still in the core's cache:
+    // bins[chunk][tile] lists indices into setupParts[chunk]
     t0 = Clock::now();
     const size_t nChunks = chunks.size();
+    TileGrid grid;
+    grid.tileSize = options_.tileSize;
+    grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
+    grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
+    const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
     m.setupParts.resize(nChunks);
+    m.bins.resize(nChunks);
     std::vector<SetupCounts> setupCounts(nChunks);
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, nChunks, 1),
         [&](const tbb::blocked_range<size_t>& range) {
           for (size_t c = range.begin(); c != range.end(); ++c) {
-            m.setupParts[c].clear();
+            std::vector<TriangleSetup>& setups = m.setupParts[c];
+            setups.clear();
             const ClipOutput& part = m.clipParts[c];
-            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, m.setupParts[c],
+            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, setups,
                            setupCounts[c]);
+            auto& b = m.bins[c];
+            b.resize(tiles);
+            for (auto& v : b)
+              v.clear();
+            binTriangles(setups.data(), 0, static_cast<uint32_t>(setups.size()), grid, b);
           }
         },
         tbb::simple_partitioner());
@@ -187,25 +201,7 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     for (const SetupCounts& c : setupCounts)
       culled += c.culled;
     stats.afterCull = stats.afterClip - culled;
-    stats.ms.setup = msSince(t0);
-
-    // bin: bins[chunk][tile] lists indices into setupParts[chunk]
-    t0 = Clock::now();
-    TileGrid grid;
-    grid.tileSize = options_.tileSize;
-    grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
-    grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
-    const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
-    m.bins.resize(nChunks);
-    tbb::parallel_for(size_t(0), nChunks, [&](size_t c) {
-      auto& b = m.bins[c];
-      b.resize(tiles);
-      for (auto& v : b)
-        v.clear();
-      binTriangles(m.setupParts[c].data(), 0, static_cast<uint32_t>(m.setupParts[c].size()), grid,
-                   b);
-    });
-    stats.ms.bin = msSince(t0);
+    stats.ms.setupBin = msSince(t0);
 
     // rasterise -> depth -> shade, tile by tile
     t0 = Clock::now();

@@ -99,8 +99,7 @@ RenderResult runRender(const RenderRequest& req) {
   j["primitive_none"] = raster::kNoPrimitive;
   j["ms"] = {{"vertex", stats.ms.vertex},
              {"clip", stats.ms.clip},
-             {"setup", stats.ms.setup},
-             {"bin", stats.ms.bin},
+             {"setup_bin", stats.ms.setupBin},
              {"rasterize_depth_shade", stats.ms.rasterize},
              {"resolve", resolveMs},
              {"total", stats.ms.total() + resolveMs}};
