@@ -34,4 +34,6 @@ target_compile_definitions(rtb_tests PRIVATE
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(rtb_tests PROPERTIES RTB_TEST_CODE ON)
 add_dependencies(rtb_tests rtb)
-catch_discover_tests(rtb_tests)
+# -w NoTests: a CTest entry whose name matches no test case (a name with a ";" is split
+# by CMake) fails instead of passing with nothing run.
+catch_discover_tests(rtb_tests EXTRA_ARGS -w NoTests)

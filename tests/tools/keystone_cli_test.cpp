@@ -74,7 +74,8 @@ TEST_CASE("rtb keystone with no arguments passes for the default site", "[tools]
   CHECK(eyes[2].at("parallax_max_mm").get<double>() > 10.0);
 }
 
-TEST_CASE("rtb keystone --matrix checks a user's own matrix; --json", "[tools][keystone]") {
+TEST_CASE("rtb keystone --matrix checks a user's own matrix and --json reports it",
+          "[tools][keystone]") {
   Scratch s;
   const projection::SiteProjection sp = projection::projectSite(projection::defaultSite());
   const std::string out = " --out \"" + (s.dir / "ks").string() + "\"";

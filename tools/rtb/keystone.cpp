@@ -281,9 +281,9 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
   nlohmann::ordered_json modes = nlohmann::ordered_json::object();
   std::string lines =
       fmt::format("rtb keystone: {} (projector {}x{}, window {:.0f} x {:.0f} mm)\n"
-                  "  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}\n",
+                  "  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>8}\n",
                   site.file, res.x, res.y, 1e3 * v.width, 1e3 * v.height, "landing:", "max mm",
-                  "mean mm", "max px", "dots: max", "spacing", "straight", "missing");
+                  "mean mm", "max px", "dots: max", "spacing", "straight", "missing", "image");
   bool checkedOk = false;
   std::string worstLine;
   for (const Candidate& c : candidates) {
