@@ -279,11 +279,11 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
   report["pattern"] = {
       {"columns", pattern.columns}, {"rows", pattern.rows}, {"radius_mm", 1e3 * pattern.radius}};
   nlohmann::ordered_json modes = nlohmann::ordered_json::object();
-  std::string lines =
-      fmt::format("rtb keystone: {} (projector {}x{}, window {:.0f} x {:.0f} mm)\n"
-                  "  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>8}\n",
-                  site.file, res.x, res.y, 1e3 * v.width, 1e3 * v.height, "landing:", "max mm",
-                  "mean mm", "max px", "dots: max", "spacing", "straight", "missing", "image");
+  std::string lines = fmt::format(
+      "rtb keystone: {} (projector {}x{}, window {:.0f} x {:.0f} mm)\n"
+      "  {:<14} {:>10} {:>10} {:>9} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>8}\n",
+      site.file, res.x, res.y, 1e3 * v.width, 1e3 * v.height, "landing:", "max mm", "mean mm",
+      "max px", "mean px", "dots: max", "spacing", "straight", "missing", "image");
   bool checkedOk = false;
   std::string worstLine;
   for (const Candidate& c : candidates) {
@@ -340,8 +340,9 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
                   {"window", "window_" + c.name + ".png"},
                   {"error_map", "landing_" + c.name + ".png"}};
     modes[c.name] = m;
-    lines += fmt::format("  {:<14} {:>10} {:>10} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>7.2f}%{}\n",
-                         c.name, mm(land.maxMm), mm(land.meanMm), mm(land.maxPx),
+    lines += fmt::format("  {:<14} {:>10} {:>10} {:>9} {:>9}   {:>10} {:>9} {:>9} {:>9}   "
+                         "{:>7.2f}%{}\n",
+                         c.name, mm(land.maxMm), mm(land.meanMm), mm(land.maxPx), mm(land.meanPx),
                          dots.missing == dots.dots.size() ? "-" : mm(dots.maxMm),
                          mm(dots.spacingMaxDeviationMm), mm(dots.straightnessMm), dots.missing,
                          100.0 * diffFraction, c.name == result.checked ? "   <- checked" : "");
