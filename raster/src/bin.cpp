@@ -6,33 +6,28 @@
 
 namespace raster::detail {
 
-void binTriangles(const TriangleSetup* tris, uint32_t first, uint32_t last, const TileGrid& grid,
-                  std::vector<std::vector<uint32_t>>& bins) {
+void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
+                 std::vector<std::vector<uint32_t>>& bins) {
   const int ts = grid.tileSize;
-  for (uint32_t i = first; i < last; ++i) {
-    const TriangleSetup& t = tris[i];
-    const int tx0 = t.minX / ts, tx1 = t.maxX / ts, ty0 = t.minY / ts, ty1 = t.maxY / ts;
-    const bool single = tx0 == tx1 && ty0 == ty1;
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) {
-        if (!single) {
-          // The pixel centres of the tile within the bounding box: reject the tile if
-          // an edge function is negative at the corner where it is largest.
-          const int x0 = std::max(tx * ts, int(t.minX)),
-                    x1 = std::min(tx * ts + ts - 1, int(t.maxX));
-          const int y0 = std::max(ty * ts, int(t.minY)),
-                    y1 = std::min(ty * ts + ts - 1, int(t.maxY));
-          bool rejected = false;
-          for (int e = 0; e < 3 && !rejected; ++e) {
-            const int64_t fx = t.A[e] > 0 ? x1 : x0, fy = t.B[e] > 0 ? y1 : y0;
-            rejected = int64_t(t.A[e]) * fx + int64_t(t.B[e]) * fy + t.K[e] < 0;
-          }
-          if (rejected)
-            continue;
-        }
-        bins[static_cast<size_t>(ty) * grid.tilesX + tx].push_back(i);
-      }
+  const int tx0 = t.minX / ts, tx1 = t.maxX / ts, ty0 = t.minY / ts, ty1 = t.maxY / ts;
+  if (tx0 == tx1 && ty0 == ty1) {
+    bins[static_cast<size_t>(ty0) * grid.tilesX + tx0].push_back(index);
+    return;
   }
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      // The pixel centres of the tile within the bounding box: reject the tile if
+      // an edge function is negative at the corner where it is largest.
+      const int x0 = std::max(tx * ts, int(t.minX)), x1 = std::min(tx * ts + ts - 1, int(t.maxX));
+      const int y0 = std::max(ty * ts, int(t.minY)), y1 = std::min(ty * ts + ts - 1, int(t.maxY));
+      bool rejected = false;
+      for (int e = 0; e < 3 && !rejected; ++e) {
+        const int64_t fx = t.A[e] > 0 ? x1 : x0, fy = t.B[e] > 0 ? y1 : y0;
+        rejected = int64_t(t.A[e]) * fx + int64_t(t.B[e]) * fy + t.K[e] < 0;
+      }
+      if (!rejected)
+        bins[static_cast<size_t>(ty) * grid.tilesX + tx].push_back(index);
+    }
 }
 
 } // namespace raster::detail

@@ -167,9 +167,9 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
     }
     stats.ms.clip = msSince(t0);
 
-    // setup and bin, chunk by chunk of the clipper's output, in one task per chunk so that
-    // binning reads the set-up triangles while they are still in the core's cache:
-    // bins[chunk][tile] lists indices into setupParts[chunk]
+    // setup and bin, chunk by chunk of the clipper's output: each triangle is binned as
+    // it is set up, and its record streamed to memory (stages.h): bins[chunk][tile]
+    // lists indices into setupParts[chunk]
     t0 = Clock::now();
     const size_t nChunks = chunks.size();
     TileGrid grid;
@@ -184,16 +184,13 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
         tbb::blocked_range<size_t>(0, nChunks, 1),
         [&](const tbb::blocked_range<size_t>& range) {
           for (size_t c = range.begin(); c != range.end(); ++c) {
-            std::vector<TriangleSetup>& setups = m.setupParts[c];
-            setups.clear();
-            const ClipOutput& part = m.clipParts[c];
-            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, setups,
-                           setupCounts[c]);
             auto& b = m.bins[c];
             b.resize(tiles);
             for (auto& v : b)
               v.clear();
-            binTriangles(setups.data(), 0, static_cast<uint32_t>(setups.size()), grid, b);
+            const ClipOutput& part = m.clipParts[c];
+            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, grid, m.setupParts[c],
+                           b, setupCounts[c]);
           }
         },
         tbb::simple_partitioner());

@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "stages.h"
 
 namespace raster::detail {
@@ -100,12 +104,36 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
   return true;
 }
 
+// Stores a set-up record without reading its cache lines first (SSE2 non-temporal
+// stores where the compiler targets it, a plain copy elsewhere).
+void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
+#if defined(__SSE2__)
+  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
+  const __m128i* from = reinterpret_cast<const __m128i*>(&s);
+  __m128i* to = reinterpret_cast<__m128i*>(&dst);
+  for (size_t k = 0; k < sizeof(TriangleSetup) / 16; ++k)
+    _mm_stream_si128(to + k, _mm_loadu_si128(from + k));
+#else
+  dst = s;
+#endif
+}
+
+void streamingDone() {
+#if defined(__SSE2__)
+  _mm_sfence(); // the records are visible to the other threads once the task ends
+#endif
+}
+
 } // namespace
 
 void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
-                    const Viewport& vp, std::vector<TriangleSetup>& out, SetupCounts& counts) {
+                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
+                    std::vector<std::vector<uint32_t>>& bins, SetupCounts& counts) {
   const bool cull = draw.state.cullBackFaces;
+  if (out.size() < in.refs.size())
+    out.resize(in.refs.size());
   TriangleSetup s;
+  uint32_t n = 0;
   for (const TriangleRef& r : in.refs) {
     bool kept;
     if (r.clipped == kUnclipped) {
@@ -123,8 +151,11 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
     if (!kept)
       continue;
     s.triangle = r.triangle;
-    out.push_back(s);
+    binTriangle(s, n, grid, bins);
+    storeStreaming(s, out[n]);
+    ++n;
   }
+  streamingDone();
 }
 
 } // namespace raster::detail

@@ -109,7 +109,7 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
 // Edge e covers pixel (i, j) iff F_e(i, j) = A[e] i + B[e] j + K[e] >= 0; the top-left
 // rule is folded into K. Planes are p[0] * (x - minX) + p[1] * (y - minY) + p[2] at the
 // pixel centre (x, y) = (i + 0.5, j + 0.5).
-struct TriangleSetup {
+struct alignas(16) TriangleSetup {
   int32_t A[3], B[3];
   int64_t K[3];
   int16_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
@@ -124,18 +124,22 @@ struct SetupCounts {
   uint64_t culled = 0; // back faces and zero-area triangles
 };
 
-// Sets up the clipper's triangles; culled ones are left out. Appends to out.
-void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
-                    const Viewport& vp, std::vector<TriangleSetup>& out, SetupCounts& counts);
-
 // bin: the tiles each triangle may cover, in submission order.
 struct TileGrid {
   int tileSize = 64;
   int tilesX = 0, tilesY = 0;
 };
-// bins[t] receives, in order, the indices (into tris) of the triangles that overlap tile t.
-void binTriangles(const TriangleSetup* tris, uint32_t first, uint32_t last, const TileGrid& grid,
-                  std::vector<std::vector<uint32_t>>& bins);
+// Appends index to bins[t] for every tile t the triangle may cover.
+void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
+                 std::vector<std::vector<uint32_t>>& bins);
+
+// Sets up the clipper's triangles and bins each as it is set up; culled ones are left
+// out. out holds the set-up records, indexed by the bins (it only grows: its size is a
+// high-water mark, not the count; the records are written with non-temporal stores,
+// which do not first fetch the lines that the other cores read in the last frame).
+void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
+                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
+                    std::vector<std::vector<uint32_t>>& bins, SetupCounts& counts);
 
 // rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
 struct ShadeInputs {

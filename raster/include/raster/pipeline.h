@@ -25,8 +25,8 @@ struct RasterOptions {
   int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
 };
 
-// Milliseconds per stage. Setup and bin run as one task per chunk of triangles (the
-// binning reads each set-up triangle while it is still in the core's cache), timed together.
+// Milliseconds per stage. Setup and bin run together, each triangle binned as it is set
+// up (docs/raster.md), and are timed together.
 struct StageTimes {
   double vertex = 0, clip = 0, setupBin = 0, rasterize = 0;
   double total() const { return vertex + clip + setupBin + rasterize; }
