@@ -238,10 +238,7 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
         auto fb = std::make_shared<raster::Framebuffer>(f.width, f.height);
         auto ras = std::make_shared<raster::Rasterizer>(
             raster::RasterOptions{.isa = b.isa, .threads = b.threads});
-        r.frame = [fb, ras, draws] {
-          ras->clear(*fb);
-          ras->draw(*fb, *draws);
-        };
+        r.frame = [fb, ras, draws] { ras->draw(*fb, *draws, raster::ClearValues{}); };
       } else if (b.name == "llvmpipe" || b.name == "softpipe") {
         auto gl = std::make_shared<reference::GlRenderer>(f, b.name == "llvmpipe"
                                                                  ? reference::GlDriver::Llvmpipe

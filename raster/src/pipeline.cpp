@@ -102,6 +102,16 @@ void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
 }
 
 FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
+  return drawImpl(fb, draws, nullptr);
+}
+
+FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws,
+                            const ClearValues& clearFirst) {
+  return drawImpl(fb, draws, &clearFirst);
+}
+
+FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws,
+                                const ClearValues* clear) {
   using namespace detail;
   for (size_t i = 0; i < draws.size(); ++i)
     validate(draws[i], i);
@@ -208,12 +218,23 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
       const float l = glm::length(draws[di].state.lightDirection);
       lights[di] = l > 0.0f ? draws[di].state.lightDirection / l : glm::vec3(0.0f);
     }
+    const int blocksPerTile = grid.tileSize / kBlockSize;
     tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
       const int tx = static_cast<int>(tile % grid.tilesX),
                 ty = static_cast<int>(tile / grid.tilesX);
       const TileRect rect{tx * grid.tileSize, ty * grid.tileSize,
                           std::min(fb.width(), (tx + 1) * grid.tileSize),
                           std::min(fb.height(), (ty + 1) * grid.tileSize)};
+      if (clear) // the tile's whole blocks, padding beyond the target's edge included
+        for (int by = rect.y0 / kBlockSize; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile);
+             ++by)
+          for (int bx = rect.x0 / kBlockSize; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile);
+               ++bx) {
+            const size_t o = fb.blockOffset(bx, by);
+            std::fill_n(fb.colorData() + o, kBlockPixels, clear->rgba);
+            std::fill_n(fb.depthData() + o, kBlockPixels, clear->depth);
+            std::fill_n(fb.primData() + o, kBlockPixels, kNoPrimitive);
+          }
       ShadeInputs in{};
       for (size_t c = 0; c < nChunks; ++c) {
         const std::vector<uint32_t>& bin = m.bins[c][tile];

@@ -31,8 +31,8 @@ Image renderOurs(const scene::FrameSpec& frame, std::span<const raster::DrawCall
                  const raster::RasterOptions& options, raster::FrameStats* stats) {
   raster::Framebuffer fb(frame.width, frame.height);
   raster::Rasterizer rasterizer(options);
-  rasterizer.clear(fb, raster::packRgba8(0, 0, 0, 255), 1.0f);
-  const raster::FrameStats s = rasterizer.draw(fb, draws);
+  const raster::FrameStats s =
+      rasterizer.draw(fb, draws, raster::ClearValues{raster::packRgba8(0, 0, 0, 255), 1.0f});
   if (stats)
     *stats = s;
   Image img(frame.width, frame.height);

@@ -114,8 +114,7 @@ GrayImage renderFrame(const Mesh& mesh, const dmat4& clipFromWorld, glm::ivec2 r
   d.state.color = glm::vec4(1.0f);
   raster::Framebuffer fb(resolution.x * f, resolution.y * f);
   raster::Rasterizer r;
-  r.clear(fb, raster::packRgba8(0, 0, 0, 255));
-  r.draw(fb, std::span<const raster::DrawCall>(&d, 1));
+  r.draw(fb, std::span<const raster::DrawCall>(&d, 1), raster::ClearValues{});
   const std::vector<uint8_t> rgba = raster::resolveColor(fb); // top row first
   GrayImage g;
   g.width = resolution.x;

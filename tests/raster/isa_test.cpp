@@ -113,6 +113,14 @@ TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile siz
         const Render r = render(W, H, draws, {.isa = isa, .threads = threads, .tileSize = tile});
         requireIdentical(ref.fb, r.fb);
         REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
+        // Cleared by the draw, tile by tile, over a framebuffer full of something else.
+        Framebuffer dirty(W, H);
+        dirty.clear(packRgba8(9, 9, 9, 9), 0.125f);
+        for (size_t k = 0; k < static_cast<size_t>(W + 7) / 8 * 8 * 3; ++k)
+          dirty.primData()[k] = 7u;
+        Rasterizer rz({.isa = isa, .threads = threads, .tileSize = tile});
+        rz.draw(dirty, draws, ClearValues{});
+        requireIdentical(ref.fb, dirty);
       }
 }
 
@@ -149,12 +157,13 @@ TEST_CASE("malformed draw calls are refused before anything is drawn", "[raster]
   REQUIRE_THROWS_AS(r.draw(fb, std::span(&textured, 1)), std::invalid_argument);
 }
 
-TEST_CASE("Rasterizer::clear equals Framebuffer::clear for any thread count", "[raster]") {
+TEST_CASE("Rasterizer::clear and a draw that clears equal Framebuffer::clear for any thread count",
+          "[raster]") {
   for (int threads : {1, 2, 3})
     for (auto [w, h] : {std::pair{1, 1}, {13, 7}, {640, 480}, {1023, 769}}) {
-      raster::Framebuffer a(w, h), b(w, h);
+      raster::Framebuffer a(w, h), b(w, h), c(w, h);
       // Something drawn first, so that the clear has work to do.
-      for (raster::Framebuffer* f : {&a, &b}) {
+      for (raster::Framebuffer* f : {&a, &b, &c}) {
         const size_t n = static_cast<size_t>(f->blocksX()) * f->blocksY() * raster::kBlockPixels;
         std::fill_n(f->colorData(), n, 7u);
         std::fill_n(f->depthData(), n, 0.5f);
@@ -163,6 +172,16 @@ TEST_CASE("Rasterizer::clear equals Framebuffer::clear for any thread count", "[
       a.clear(raster::packRgba8(1, 2, 3, 4), 0.25f);
       raster::Rasterizer r({.isa = raster::Isa::Scalar, .threads = threads});
       r.clear(b, raster::packRgba8(1, 2, 3, 4), 0.25f);
+      // And the clear a draw does tile by tile, padding blocks included, for every tile size.
+      for (int tile : {8, 64, 256}) {
+        raster::Rasterizer rt({.isa = raster::Isa::Scalar, .threads = threads, .tileSize = tile});
+        rt.draw(c, {}, raster::ClearValues{raster::packRgba8(1, 2, 3, 4), 0.25f});
+        const size_t n = static_cast<size_t>(a.blocksX()) * a.blocksY() * raster::kBlockPixels;
+        CHECK(std::equal(a.colorData(), a.colorData() + n, c.colorData()));
+        CHECK(std::equal(a.depthData(), a.depthData() + n, c.depthData()));
+        CHECK(std::equal(a.primData(), a.primData() + n, c.primData()));
+        std::fill_n(c.colorData(), n, 7u);
+      }
       const size_t n = static_cast<size_t>(a.blocksX()) * a.blocksY() * raster::kBlockPixels;
       CHECK(std::equal(a.colorData(), a.colorData() + n, b.colorData()));
       CHECK(std::equal(a.depthData(), a.depthData() + n, b.depthData()));

@@ -19,6 +19,12 @@
 
 namespace raster {
 
+// What a frame starts from: colour (packRgba8) and window depth.
+struct ClearValues {
+  uint32_t rgba = packRgba8(0, 0, 0, 255);
+  float depth = 1.0f;
+};
+
 struct RasterOptions {
   Isa isa = bestIsa();
   int threads = 0;   // 0: all hardware threads
@@ -56,14 +62,19 @@ public:
 
   // Draws the calls in order into fb. Throws std::invalid_argument for malformed draw
   // calls (index out of range, attribute arrays of the wrong size, a Textured draw
-  // without a texture).
+  // without a texture), before anything is drawn or cleared.
   FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws);
+  // The same after clearing fb to `clearFirst`: the result of clear() then draw(), but
+  // each tile is cleared by the thread that draws it, just before, while its pixels are
+  // in that core's cache (the clear's time is then part of ms.rasterize).
+  FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws, const ClearValues& clearFirst);
 
   // Framebuffer::clear with the rasteriser's threads (rows of blocks in parallel): the
   // same result.
   void clear(Framebuffer& fb, uint32_t rgba = packRgba8(0, 0, 0, 255), float depth = 1.0f);
 
 private:
+  FrameStats drawImpl(Framebuffer& fb, std::span<const DrawCall> draws, const ClearValues* clear);
   RasterOptions options_;
   struct Impl;
   std::unique_ptr<Impl> impl_;
