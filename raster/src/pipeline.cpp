@@ -26,6 +26,7 @@ double msSince(Clock::time_point t0) {
 }
 
 constexpr uint32_t kTrianglesPerChunk = 4096;
+constexpr size_t kPrefetchAhead = 8; // set-up records ahead in a tile's list
 constexpr size_t kVerticesPerChunk = 4096;
 
 void validate(const DrawCall& d, size_t index) {
@@ -247,8 +248,14 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
         in.hasNormals = !d.normals.empty();
         const bool hasUvs = !d.uvs.empty();
         in.light = lights[m.clipParts[c].draw];
-        for (uint32_t i : bin) {
-          const TriangleSetup& t = setups[i];
+        for (size_t j = 0; j < bin.size(); ++j) {
+          // The records were streamed to memory by setup: ask for a later one early.
+          if (j + kPrefetchAhead < bin.size()) {
+            const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + sizeof(TriangleSetup) - 1);
+          }
+          const TriangleSetup& t = setups[bin[j]];
           const uint32_t* idx = &d.indices[3 * size_t(t.triangle)];
           for (int k = 0; k < 3; ++k) {
             if (in.hasColors)
