@@ -222,24 +222,22 @@ DepthEffect analyseKeystone(const dmat4& K, const Viewing& v, const std::string&
   e.effectiveNearMin = e.effectiveFarMin = std::numeric_limits<double>::infinity();
   e.gMax = e.nearNdcMax = e.farNdcMax = e.rangeUsedMax = -std::numeric_limits<double>::infinity();
   e.effectiveNearMax = e.effectiveFarMax = -std::numeric_limits<double>::infinity();
+  auto widen = [](double& lo, double& hi, double x) {
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  };
   for (const dvec2& corner : kViewportCorners) {
     const std::optional<DepthAt> a = depthAt(K, v, corner);
     if (!a)
       throw SetupError(field, fmt::format("w' must stay > 0 over the whole viewport, but it does "
                                           "not at the projector corner ({:+g}, {:+g})",
                                           corner.x, corner.y));
-    e.gMin = std::min(e.gMin, a->g);
-    e.gMax = std::max(e.gMax, a->g);
-    e.nearNdcMin = std::min(e.nearNdcMin, a->nearNdc);
-    e.nearNdcMax = std::max(e.nearNdcMax, a->nearNdc);
-    e.farNdcMin = std::min(e.farNdcMin, a->farNdc);
-    e.farNdcMax = std::max(e.farNdcMax, a->farNdc);
-    e.rangeUsedMin = std::min(e.rangeUsedMin, a->rangeUsed);
-    e.rangeUsedMax = std::max(e.rangeUsedMax, a->rangeUsed);
-    e.effectiveNearMin = std::min(e.effectiveNearMin, a->effectiveNear);
-    e.effectiveNearMax = std::max(e.effectiveNearMax, a->effectiveNear);
-    e.effectiveFarMin = std::min(e.effectiveFarMin, a->effectiveFar);
-    e.effectiveFarMax = std::max(e.effectiveFarMax, a->effectiveFar);
+    widen(e.gMin, e.gMax, a->g);
+    widen(e.nearNdcMin, e.nearNdcMax, a->nearNdc);
+    widen(e.farNdcMin, e.farNdcMax, a->farNdc);
+    widen(e.rangeUsedMin, e.rangeUsedMax, a->rangeUsed);
+    widen(e.effectiveNearMin, e.effectiveNearMax, a->effectiveNear);
+    widen(e.effectiveFarMin, e.effectiveFarMax, a->effectiveFar);
     e.clipsKeptGeometry = e.clipsKeptGeometry || a->clipsKept;
   }
   e.orderingKept = true; // kz.z > 0 and g > 0 were checked above

@@ -40,8 +40,7 @@ LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorMo
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < columns; ++i) {
       const dvec2 q(-1.0 + 2.0 * i / (columns - 1), -1.0 + 2.0 * j / (rows - 1));
-      const std::optional<dvec2> through = p.ndcThrough(v.windowPoint(q));
-      if (!through || std::abs(through->x) > 1.0 || std::abs(through->y) > 1.0) {
+      if (!p.ndcLighting(v.windowPoint(q))) {
         ++r.unlit;
         continue;
       }

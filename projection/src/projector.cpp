@@ -85,6 +85,13 @@ std::optional<dvec2> ProjectorModel::ndcThrough(const dvec3& p) const {
                2.0 * (sy * p_.throwRatio / aspect_ - p_.lensShift.y));
 }
 
+std::optional<dvec2> ProjectorModel::ndcLighting(const dvec3& p) const {
+  const std::optional<dvec2> ndc = ndcThrough(p);
+  if (!ndc || std::abs(ndc->x) > 1.0 || std::abs(ndc->y) > 1.0)
+    return std::nullopt;
+  return ndc;
+}
+
 FieldOfView ProjectorModel::fieldOfView() const {
   FieldOfView f;
   f.left = degrees(std::atan((-0.5 + p_.lensShift.x) / p_.throwRatio));

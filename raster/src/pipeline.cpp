@@ -26,8 +26,15 @@ double msSince(Clock::time_point t0) {
 }
 
 constexpr uint32_t kTrianglesPerChunk = 4096;
-constexpr size_t kPrefetchAhead = 8; // set-up records ahead in a tile's list
 constexpr size_t kVerticesPerChunk = 4096;
+constexpr size_t kPrefetchAhead = 8; // set-up records ahead in a tile's list
+
+// Clears the n pixels of the internal arrays from `first` on.
+void fillPixels(Framebuffer& fb, size_t first, size_t n, const ClearValues& clear) {
+  std::fill_n(fb.colorData() + first, n, clear.rgba);
+  std::fill_n(fb.depthData() + first, n, clear.depth);
+  std::fill_n(fb.primData() + first, n, kNoPrimitive);
+}
 
 void validate(const DrawCall& d, size_t index) {
   auto fail = [&](const std::string& why) {
@@ -94,10 +101,7 @@ void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
   const size_t rowPixels = static_cast<size_t>(fb.blocksX()) * kBlockPixels;
   impl_->arena.execute([&] {
     tbb::parallel_for(0, fb.blocksY(), [&](int by) {
-      const size_t first = static_cast<size_t>(by) * rowPixels;
-      std::fill_n(fb.colorData() + first, rowPixels, rgba);
-      std::fill_n(fb.depthData() + first, rowPixels, depth);
-      std::fill_n(fb.primData() + first, rowPixels, kNoPrimitive);
+      fillPixels(fb, static_cast<size_t>(by) * rowPixels, rowPixels, ClearValues{rgba, depth});
     });
   });
 }
@@ -211,7 +215,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
     stats.afterCull = stats.afterClip - culled;
     stats.ms.setupBin = msSince(t0);
 
-    // rasterise -> depth -> shade, tile by tile
+    // (clear ->) rasterise -> depth -> shade, tile by tile
     t0 = Clock::now();
     std::vector<uint64_t> written(tiles, 0);
     std::vector<glm::vec3> lights(draws.size()); // each draw's light, normalised once
@@ -230,12 +234,8 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
         for (int by = rect.y0 / kBlockSize; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile);
              ++by)
           for (int bx = rect.x0 / kBlockSize; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile);
-               ++bx) {
-            const size_t o = fb.blockOffset(bx, by);
-            std::fill_n(fb.colorData() + o, kBlockPixels, clear->rgba);
-            std::fill_n(fb.depthData() + o, kBlockPixels, clear->depth);
-            std::fill_n(fb.primData() + o, kBlockPixels, kNoPrimitive);
-          }
+               ++bx)
+            fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
       ShadeInputs in{};
       for (size_t c = 0; c < nChunks; ++c) {
         const std::vector<uint32_t>& bin = m.bins[c][tile];

@@ -144,8 +144,8 @@ GrayImage simulateWindow(const GrayImage& frame, const projection::Viewing& v,
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const dvec2 q(-1.0 + 2.0 * (i + 0.5) / width, -1.0 + 2.0 * (j + 0.5) / height);
-      const std::optional<dvec2> ndc = p.ndcThrough(v.windowPoint(q));
-      if (!ndc || std::abs(ndc->x) > 1.0 || std::abs(ndc->y) > 1.0)
+      const std::optional<dvec2> ndc = p.ndcLighting(v.windowPoint(q));
+      if (!ndc)
         continue;
       w.values[static_cast<size_t>(j) * width + i] = frame.sample(p.ndcToPixel(*ndc));
     }

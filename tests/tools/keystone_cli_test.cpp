@@ -136,19 +136,27 @@ TEST_CASE("rtb keystone: bad input is one line naming the file and field, exit 2
   };
   check("--matrix \"" + (s.dir / "missing.json").string() + "\"",
         "missing.json: cannot open the matrix file");
-  check(matrix("text.json", "not json"), "text.json: not valid JSON");
-  check(matrix("key.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"m\": 1}"),
-        "key.json: m: unknown key");
-  check(matrix("rows.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}"),
-        "rows.json: matrix: must be 4 rows of 4 numbers");
-  check(matrix("entry.json", "{\"matrix\": [[1,0,0,0],[0,1,\"x\",0],[0,0,1,0],[0,0,0,1]]}"),
-        "entry.json: matrix[1][2]: must be a finite number");
-  check(matrix("short.json", "{\"matrix\": [[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]}"),
-        "short.json: matrix[1]: must be a row of 4 numbers");
-  check(matrix("zfeeds.json", "{\"matrix\": [[1,0,0.5,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"),
-        "zfeeds.json: matrix: the keystone matrix must not feed z into row 1");
-  check(matrix("flip.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,-1]]}"),
-        "flip.json: matrix: w' must stay > 0");
+  const struct {
+    const char* file;
+    const char* text;
+    const char* expect;
+  } badFiles[] = {
+      {"text.json", "not json", "text.json: not valid JSON"},
+      {"key.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"m\": 1}",
+       "key.json: m: unknown key"},
+      {"rows.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}",
+       "rows.json: matrix: must be 4 rows of 4 numbers"},
+      {"entry.json", "{\"matrix\": [[1,0,0,0],[0,1,\"x\",0],[0,0,1,0],[0,0,0,1]]}",
+       "entry.json: matrix[1][2]: must be a finite number"},
+      {"short.json", "{\"matrix\": [[1,0,0,0],[0,1,0],[0,0,1,0],[0,0,0,1]]}",
+       "short.json: matrix[1]: must be a row of 4 numbers"},
+      {"zfeeds.json", "{\"matrix\": [[1,0,0.5,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}",
+       "zfeeds.json: matrix: the keystone matrix must not feed z into row 1"},
+      {"flip.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,-1]]}",
+       "flip.json: matrix: w' must stay > 0"},
+  };
+  for (const auto& bad : badFiles)
+    check(matrix(bad.file, bad.text), bad.expect);
   std::string noProjector(projection::defaultSiteText());
   noProjector = noProjector.substr(0, noProjector.find("[projector]"));
   check("--site \"" + s.write("bare.toml", noProjector) + "\"",

@@ -87,8 +87,7 @@ std::vector<uint8_t> errorMap(const dmat4& K, const projection::Viewing& v,
       const dvec2 q(-1.0 + 2.0 * (i + 0.5) / width, -1.0 + 2.0 * (j + 0.5) / height);
       uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
       px[3] = 255;
-      const auto through = p.ndcThrough(v.windowPoint(q));
-      if (!through || std::abs(through->x) > 1.0 || std::abs(through->y) > 1.0)
+      if (!p.ndcLighting(v.windowPoint(q)))
         continue;
       const projection::LandingPoint l = projection::landingOf(K, v, p, q);
       if (!l.shown) {
@@ -131,39 +130,27 @@ struct Field {
   }
 };
 
-// Colour of an image at a pixel position, bilinear between pixel centres (0 outside).
-dvec3 sampleRgb(const reference::Image& img, const dvec2& pixel) {
-  const double x = pixel.x - 0.5, y = pixel.y - 0.5;
-  const double fx = std::floor(x), fy = std::floor(y);
-  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
-  const double tx = x - fx, ty = y - fy;
-  auto at = [&](int a, int b) {
-    if (a < 0 || b < 0 || a >= img.width || b >= img.height)
-      return dvec3(0.0);
-    const uint32_t c = img.color[img.index(a, b)];
-    return dvec3(c & 0xFF, (c >> 8) & 0xFF, (c >> 16) & 0xFF);
-  };
-  return (at(i, j) * (1.0 - tx) + at(i + 1, j) * tx) * (1.0 - ty) +
-         (at(i, j + 1) * (1.0 - tx) + at(i + 1, j + 1) * tx) * ty;
-}
-
 // The projector frame thrown onto the window, sampled at the centres of a width x height
-// grid over the window: what a camera at the eye sees of the table (window NDC is what
-// the eye sees, the orthoscopic property).
+// grid over the window (scene::simulateWindow, channel by channel): what a camera at the
+// eye sees of the table (window NDC is what the eye sees, the orthoscopic property).
 reference::Image tableImage(const reference::Image& frame, const projection::Viewing& v,
                             const projection::ProjectorModel& p, int width, int height) {
+  scene::GrayImage channel[3];
+  for (int c = 0; c < 3; ++c) {
+    channel[c].width = frame.width;
+    channel[c].height = frame.height;
+    channel[c].values.resize(frame.color.size());
+    for (size_t k = 0; k < frame.color.size(); ++k)
+      channel[c].values[k] = static_cast<float>((frame.color[k] >> (8 * c)) & 0xFF) / 255.0f;
+    channel[c] = scene::simulateWindow(channel[c], v, p, width, height);
+  }
   reference::Image out(width, height);
-  for (int j = 0; j < height; ++j)
-    for (int i = 0; i < width; ++i) {
-      const dvec2 q(-1.0 + 2.0 * (i + 0.5) / width, -1.0 + 2.0 * (j + 0.5) / height);
-      const auto ndc = p.ndcThrough(v.windowPoint(q));
-      dvec3 c(0.0);
-      if (ndc && std::abs(ndc->x) <= 1.0 && std::abs(ndc->y) <= 1.0)
-        c = sampleRgb(frame, p.ndcToPixel(*ndc));
-      out.color[out.index(i, j)] = raster::packRgba8(static_cast<uint8_t>(std::lround(c.x)),
-                                                     static_cast<uint8_t>(std::lround(c.y)),
-                                                     static_cast<uint8_t>(std::lround(c.z)), 255);
-    }
+  auto byte = [](float x) {
+    return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f));
+  };
+  for (size_t k = 0; k < out.color.size(); ++k)
+    out.color[k] = raster::packRgba8(byte(channel[0].values[k]), byte(channel[1].values[k]),
+                                     byte(channel[2].values[k]), 255);
   return out;
 }
 

@@ -73,6 +73,8 @@ public:
   // The projector NDC whose light passes through `p`; empty when p is not in
   // front of the projector. The result may lie outside [-1, 1]^2 (not lit).
   std::optional<dvec2> ndcThrough(const dvec3& p) const;
+  // The same, but only when that NDC lies in the image ([-1, 1]^2): p is lit.
+  std::optional<dvec2> ndcLighting(const dvec3& p) const;
 
   FieldOfView fieldOfView() const;
 
