@@ -93,7 +93,7 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
       in[k].clip = glm::dvec4(v.clip[idx[k]]);
       in[k].bary = glm::dvec3(kCornerBary[k]);
       for (int i = 0; i < kMaxClipPlanes; ++i)
-        in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[idx[k] * kMaxClipPlanes + i] : 0.0;
+        in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
     }
     const uint32_t planes = c0 | c1 | c2;
     for (int p = 0; p < kAllPlanes && n >= 3; ++p) {

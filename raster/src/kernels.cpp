@@ -1,6 +1,6 @@
 // The rasteriser's SIMD kernels, compiled once per Highway target by foreach_target:
 // HWY_SCALAR (the one-lane reference), SSE4, AVX2 and AVX3 (AVX-512). The sources are
-// the stage files rasterize-inl.h, depth-inl.h and shade-inl.h. CMake sets
+// the stage files vertex-inl.h, rasterize-inl.h, depth-inl.h and shade-inl.h. CMake sets
 // HWY_BROKEN_EMU128 so that the portable baseline is always the one-lane HWY_SCALAR,
 // whatever the compiler, and leaves SSSE3 out.
 #undef HWY_TARGET_INCLUDE
@@ -9,6 +9,7 @@
 #include <hwy/highway.h>
 
 #include "rasterize-inl.h"
+#include "vertex-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
@@ -16,6 +17,11 @@ namespace raster::detail::HWY_NAMESPACE {
 uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs& in, const TileRect& rect,
                            Framebuffer& fb) {
   return rasterizeTriangleImpl(t, in, rect, fb);
+}
+
+void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
+                       TransformedVertices& out) {
+  transformVerticesImpl(draw, vp, first, last, out);
 }
 
 } // namespace raster::detail::HWY_NAMESPACE
@@ -26,23 +32,23 @@ HWY_AFTER_NAMESPACE();
 
 namespace raster::detail {
 
-RasterizeTriangleFn rasterizeKernel(Isa isa) {
+Kernels kernels(Isa isa) {
   switch (isa) {
 #if HWY_TARGETS & HWY_SCALAR
   case Isa::Scalar:
-    return &N_SCALAR::rasterizeTriangle;
+    return {&N_SCALAR::transformVertices, &N_SCALAR::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_SSE4
   case Isa::Sse4:
-    return &N_SSE4::rasterizeTriangle;
+    return {&N_SSE4::transformVertices, &N_SSE4::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX2
   case Isa::Avx2:
-    return &N_AVX2::rasterizeTriangle;
+    return {&N_AVX2::transformVertices, &N_AVX2::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX3
   case Isa::Avx512:
-    return &N_AVX3::rasterizeTriangle;
+    return {&N_AVX3::transformVertices, &N_AVX3::rasterizeTriangle};
 #endif
   default:
     break;

@@ -65,7 +65,7 @@ struct Rasterizer::Impl {
   // More threads than cores is allowed (for the determinism tests): lift TBB's limit.
   std::unique_ptr<tbb::global_control> parallelism;
   tbb::task_arena arena;
-  detail::RasterizeTriangleFn kernel;
+  detail::Kernels kernel;
   std::vector<detail::TransformedVertices> vertices;
   // Per chunk of submitted triangles, in order: the clipper's output, its setups, and
   // bins[chunk][tile], indices into setupParts[chunk].
@@ -73,7 +73,7 @@ struct Rasterizer::Impl {
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
   std::vector<std::vector<std::vector<uint32_t>>> bins;
 
-  Impl(int threads, detail::RasterizeTriangleFn k) : arena(threads), kernel(k) {
+  Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {
     if (threads > tbb::info::default_concurrency())
       parallelism = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
@@ -90,7 +90,7 @@ Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
     throw std::invalid_argument("tile size must be a multiple of 8 in [8, 256]");
   if (options_.threads == 0)
     options_.threads = tbb::info::default_concurrency();
-  impl_ = std::make_unique<Impl>(options_.threads, detail::rasterizeKernel(options.isa));
+  impl_ = std::make_unique<Impl>(options_.threads, detail::kernels(options.isa));
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -153,7 +153,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
     // One parallel loop over the chunks of every draw.
     tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
       const VertexChunk& ch = vchunks[c];
-      transformVertices(draws[ch.draw], vp, ch.first, ch.last, m.vertices[ch.draw]);
+      m.kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, m.vertices[ch.draw]);
     });
     stats.ms.vertex = msSince(t0);
 
@@ -266,7 +266,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
               in.uvs[k] = d.uvs[idx[k]];
           }
           in.primitiveId = d.primitiveBase + t.triangle;
-          written[tile] += m.kernel(t, in, rect, fb);
+          written[tile] += m.kernel.rasterizeTriangle(t, in, rect, fb);
         }
       }
     });

@@ -52,8 +52,9 @@ struct WindowVertex {
 // window vertices of those inside every plane.
 struct TransformedVertices {
   std::vector<glm::vec4> clip;
-  std::vector<float> planeDistances; // kMaxClipPlanes per vertex; empty without user planes
-  std::vector<uint32_t> outcodes;    // bit set: outside that plane
+  // Plane-major: plane i of vertex v at i * (vertex count) + v; empty without user planes.
+  std::vector<float> planeDistances;
+  std::vector<uint32_t> outcodes; // bit set: outside that plane
   // Valid where outcodes == 0. Kept apart: culling reads only the positions.
   std::vector<glm::i32vec2> windowXY;
   std::vector<glm::dvec2> windowZW; // window depth, 1 / w
@@ -66,9 +67,10 @@ struct Viewport {
 };
 Viewport makeViewport(int width, int height);
 
-// Transforms vertices [first, last) of the draw; out is sized for all of them.
-void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
-                       TransformedVertices& out);
+// Transforms vertices [first, last) of the draw; out is sized for all of them. One
+// Highway kernel per SIMD target (vertex-inl.h), all bit-identical to toWindow.
+using TransformVerticesFn = void (*)(const DrawCall& draw, const Viewport& vp, size_t first,
+                                     size_t last, TransformedVertices& out);
 
 // The perspective divide, viewport transform and snap of one clip-space vertex.
 WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp);
@@ -159,6 +161,11 @@ struct TileRect {
 // Draws one triangle into the part of fb inside rect. Returns fragments written.
 using RasterizeTriangleFn = uint64_t (*)(const TriangleSetup& tri, const ShadeInputs& in,
                                          const TileRect& rect, Framebuffer& fb);
-RasterizeTriangleFn rasterizeKernel(Isa isa);
+// The kernels of one SIMD target.
+struct Kernels {
+  TransformVerticesFn transformVertices;
+  RasterizeTriangleFn rasterizeTriangle;
+};
+Kernels kernels(Isa isa);
 
 } // namespace raster::detail

@@ -1,4 +1,5 @@
-// vertex: object space -> clip space, user-plane distances and outcodes, per vertex.
+// vertex: the viewport, and the perspective divide, viewport transform and snap of one
+// vertex (the clipper's; vertex-inl.h does the same for the submitted vertices in SIMD).
 #include <algorithm>
 #include <cmath>
 
@@ -40,47 +41,6 @@ WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp) {
   v.z = (c.z * v.invW + 1.0) * 0.5;
   v.XY = glm::i32vec2(snap(wx * kSubPixels), snap(wy * kSubPixels));
   return v;
-}
-
-void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
-                       TransformedVertices& out) {
-  const glm::mat4 m(draw.clipFromObject);
-  // User planes in object space: dot(plane, eyeFromObject p) = dot(plane * eyeFromObject, p).
-  glm::vec4 planes[kMaxClipPlanes];
-  for (int i = 0; i < kMaxClipPlanes; ++i)
-    planes[i] = glm::vec4(draw.clipPlanes[i] * draw.eyeFromObject);
-
-  for (size_t v = first; v < last; ++v) {
-    const glm::vec3 p = draw.positions[v];
-    const glm::vec4 c = m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3];
-    out.clip[v] = c;
-    uint32_t code = 0;
-    code |= (c.x < -vp.guardX * c.w) ? kGuardLeft : 0u;
-    code |= (c.x > vp.guardX * c.w) ? kGuardRight : 0u;
-    code |= (c.y < -vp.guardY * c.w) ? kGuardBottom : 0u;
-    code |= (c.y > vp.guardY * c.w) ? kGuardTop : 0u;
-    code |= (c.z < -c.w) ? kNear : 0u;
-    code |= (c.z > c.w) ? kFar : 0u;
-    code |= !(c.w >= kMinW) ? kPositiveW : 0u; // also catches a NaN w
-    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
-      if (!(draw.clipPlaneMask & (1u << i))) {
-        out.planeDistances[v * kMaxClipPlanes + i] = 0.0f; // a disabled plane: 0, as ever
-        continue;
-      }
-      const glm::vec4& pl = planes[i];
-      const float d = pl.x * p.x + pl.y * p.y + pl.z * p.z + pl.w;
-      out.planeDistances[v * kMaxClipPlanes + i] = d;
-      code |= !(d >= 0.0f) ? (1u << (kFirstUserPlane + i)) : 0u;
-    }
-    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
-      code |= kNotFinite;
-    out.outcodes[v] = code;
-    if (code == 0) {
-      const WindowVertex w = toWindow(c, vp);
-      out.windowXY[v] = w.XY;
-      out.windowZW[v] = glm::dvec2(w.z, w.invW);
-    }
-  }
 }
 
 } // namespace raster::detail

@@ -1,0 +1,152 @@
+// vertex: object space -> clip space, user-plane distances, outcodes and, for the
+// vertices inside every plane, the perspective divide, viewport transform and snap to
+// the sub-pixel grid; one vertex per double lane. Compiled once per SIMD target (see
+// kernels.cpp). Every operation is the IEEE single- or double-precision operation of
+// toWindow (vertex.cpp) in the same order, with no fused multiply-add, so all targets
+// and the clipper's scalar toWindow agree bit for bit: an edge that one triangle clips
+// and its neighbour does not stays watertight.
+#if defined(RASTER_VERTEX_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef RASTER_VERTEX_INL_H_
+#undef RASTER_VERTEX_INL_H_
+#else
+#define RASTER_VERTEX_INL_H_
+#endif
+
+#include <algorithm>
+#include <cstring>
+
+#include <hwy/highway.h>
+
+#include "stages.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace raster::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size_t first,
+                                  size_t last, TransformedVertices& out) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<float, decltype(dd)> df; // as many float lanes as double lanes
+  const hn::Rebind<int32_t, decltype(dd)> di;
+  const hn::Rebind<uint32_t, decltype(dd)> du;
+  using VF = hn::Vec<decltype(df)>;
+  using VD = hn::Vec<decltype(dd)>;
+  using VU = hn::Vec<decltype(du)>;
+  constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(double);
+  const size_t N = hn::Lanes(dd);
+  if (first >= last)
+    return;
+
+  const glm::mat4 m(draw.clipFromObject);
+  // User planes in object space: dot(plane, eyeFromObject p) = dot(plane * eyeFromObject, p).
+  glm::vec4 planes[kMaxClipPlanes];
+  for (int i = 0; i < kMaxClipPlanes; ++i)
+    planes[i] = glm::vec4(draw.clipPlanes[i] * draw.eyeFromObject);
+  const size_t stride = draw.positions.size(); // planeDistances is plane-major
+
+  // c = m[0] x + m[1] y + m[2] z + m[3], component by component, in glm's order.
+  auto row = [&](int r, VF x, VF y, VF z) {
+    return hn::Add(
+        hn::Add(hn::Add(hn::Mul(hn::Set(df, m[0][r]), x), hn::Mul(hn::Set(df, m[1][r]), y)),
+                hn::Mul(hn::Set(df, m[2][r]), z)),
+        hn::Set(df, m[3][r]));
+  };
+  auto bit = [&](hn::Mask<decltype(df)> outside, uint32_t b) {
+    return hn::IfThenElseZero(hn::RebindMask(du, outside), hn::Set(du, b));
+  };
+  // snap of vertex.cpp: clamp to +-2^23 sub-pixels, round to nearest even by 1.5 * 2^52.
+  auto snap = [&](VD v) {
+    const VD c = hn::Min(hn::Max(v, hn::Set(dd, -8388608.0)), hn::Set(dd, 8388608.0));
+    const VD shift = hn::Set(dd, 6755399441055744.0);
+    return hn::DemoteTo(di, hn::Sub(hn::Add(c, shift), shift));
+  };
+
+  // One group of N vertices: positions from pos, results to the given places.
+  auto group = [&](const float* pos, float* clip, uint32_t* codes, float* const* dist, int32_t* xy,
+                   double* zw) {
+    VF px, py, pz;
+    hn::LoadInterleaved3(df, pos, px, py, pz);
+    const VF cx = row(0, px, py, pz), cy = row(1, px, py, pz), cz = row(2, px, py, pz),
+             cw = row(3, px, py, pz);
+    hn::StoreInterleaved4(cx, cy, cz, cw, df, clip);
+    VU code = bit(hn::Lt(cx, hn::Mul(hn::Set(df, -vp.guardX), cw)), kGuardLeft);
+    code = hn::Or(code, bit(hn::Gt(cx, hn::Mul(hn::Set(df, vp.guardX), cw)), kGuardRight));
+    code = hn::Or(code, bit(hn::Lt(cy, hn::Mul(hn::Set(df, -vp.guardY), cw)), kGuardBottom));
+    code = hn::Or(code, bit(hn::Gt(cy, hn::Mul(hn::Set(df, vp.guardY), cw)), kGuardTop));
+    code = hn::Or(code, bit(hn::Lt(cz, hn::Neg(cw)), kNear));
+    code = hn::Or(code, bit(hn::Gt(cz, cw), kFar));
+    code = hn::Or(code, bit(hn::Not(hn::Ge(cw, hn::Set(df, kMinW))), kPositiveW)); // NaN too
+    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
+      if (!(draw.clipPlaneMask & (1u << i))) {
+        hn::StoreU(hn::Zero(df), df, dist[i]); // a disabled plane: 0, as ever
+        continue;
+      }
+      const glm::vec4& pl = planes[i];
+      const VF d =
+          hn::Add(hn::Add(hn::Add(hn::Mul(hn::Set(df, pl.x), px), hn::Mul(hn::Set(df, pl.y), py)),
+                          hn::Mul(hn::Set(df, pl.z), pz)),
+                  hn::Set(df, pl.w));
+      hn::StoreU(d, df, dist[i]);
+      code = hn::Or(code, bit(hn::Not(hn::Ge(d, hn::Zero(df))), 1u << (kFirstUserPlane + i)));
+    }
+    const auto finite = hn::And(hn::And(hn::IsFinite(cx), hn::IsFinite(cy)),
+                                hn::And(hn::IsFinite(cz), hn::IsFinite(cw)));
+    code = hn::Or(code, bit(hn::Not(finite), kNotFinite));
+    hn::StoreU(code, du, codes);
+
+    // toWindow, in double.
+    const VD one = hn::Set(dd, 1.0);
+    const VD invW = hn::Div(one, hn::PromoteTo(dd, cw));
+    const VD wx =
+        hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cx), invW), one), hn::Set(dd, 0.5 * vp.width));
+    const VD wy =
+        hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cy), invW), one), hn::Set(dd, 0.5 * vp.height));
+    const VD wz = hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cz), invW), one), hn::Set(dd, 0.5));
+    const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
+    // Valid where the code is 0; zeros elsewhere (no one reads them).
+    const auto inside = hn::RebindMask(di, hn::Eq(code, hn::Zero(du)));
+    const auto insideD =
+        hn::RebindMask(dd, hn::Eq(hn::PromoteTo(hn::Rebind<uint64_t, decltype(dd)>(), code),
+                                  hn::Zero(hn::Rebind<uint64_t, decltype(dd)>())));
+    hn::StoreInterleaved2(hn::IfThenElseZero(inside, snap(hn::Mul(wx, sub))),
+                          hn::IfThenElseZero(inside, snap(hn::Mul(wy, sub))), di, xy);
+    hn::StoreInterleaved2(hn::IfThenElseZero(insideD, wz), hn::IfThenElseZero(insideD, invW), dd,
+                          zw);
+  };
+
+  float* clipOut = &out.clip[0].x;
+  int32_t* xyOut = &out.windowXY[0].x;
+  double* zwOut = &out.windowZW[0].x;
+  float* dist[kMaxClipPlanes];
+  size_t v = first;
+  for (; v + N <= last; v += N) {
+    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
+      dist[i] = out.planeDistances.data() + i * stride + v;
+    group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v, dist, xyOut + 2 * v,
+          zwOut + 2 * v);
+  }
+  if (v == last)
+    return;
+  // The last, partial group through local arrays (padded with the origin).
+  const size_t n = last - v;
+  HWY_ALIGN float pos[3 * kMaxN] = {}, clip[4 * kMaxN], distT[kMaxClipPlanes][kMaxN];
+  HWY_ALIGN uint32_t codes[kMaxN];
+  HWY_ALIGN int32_t xy[2 * kMaxN];
+  HWY_ALIGN double zw[2 * kMaxN];
+  std::memcpy(pos, &draw.positions[v].x, n * 3 * sizeof(float));
+  float* distP[kMaxClipPlanes];
+  for (int i = 0; i < kMaxClipPlanes; ++i)
+    distP[i] = distT[i];
+  group(pos, clip, codes, distP, xy, zw);
+  std::memcpy(clipOut + 4 * v, clip, n * 4 * sizeof(float));
+  std::memcpy(out.outcodes.data() + v, codes, n * sizeof(uint32_t));
+  for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
+    std::memcpy(out.planeDistances.data() + i * stride + v, distT[i], n * sizeof(float));
+  std::memcpy(xyOut + 2 * v, xy, n * 2 * sizeof(int32_t));
+  std::memcpy(zwOut + 2 * v, zw, n * 2 * sizeof(double));
+}
+
+} // namespace raster::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif

@@ -1,0 +1,130 @@
+// The vertex stage's SIMD kernels (raster/src/vertex-inl.h) against a scalar statement
+// of what they compute: the clip-space position in glm's order, the outcodes, the user
+// planes' distances and, for vertices inside every plane, the clipper's own toWindow, bit
+// for bit, on every target the CPU has, for every length of the last partial group.
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "../../raster/src/stages.h"
+
+using namespace raster;
+using namespace raster::detail;
+
+namespace {
+
+struct Expected {
+  glm::vec4 clip;
+  uint32_t code;
+  float dist[kMaxClipPlanes];
+};
+
+Expected reference(const DrawCall& d, const Viewport& vp, const glm::vec3& p) {
+  const glm::mat4 m(d.clipFromObject);
+  Expected e{};
+  const glm::vec4 c = m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3];
+  e.clip = c;
+  uint32_t code = 0;
+  code |= (c.x < -vp.guardX * c.w) ? kGuardLeft : 0u;
+  code |= (c.x > vp.guardX * c.w) ? kGuardRight : 0u;
+  code |= (c.y < -vp.guardY * c.w) ? kGuardBottom : 0u;
+  code |= (c.y > vp.guardY * c.w) ? kGuardTop : 0u;
+  code |= (c.z < -c.w) ? kNear : 0u;
+  code |= (c.z > c.w) ? kFar : 0u;
+  code |= !(c.w >= kMinW) ? kPositiveW : 0u;
+  for (int i = 0; i < kMaxClipPlanes; ++i) {
+    if (!(d.clipPlaneMask & (1u << i)))
+      continue;
+    const glm::vec4 pl(d.clipPlanes[i] * d.eyeFromObject);
+    e.dist[i] = pl.x * p.x + pl.y * p.y + pl.z * p.z + pl.w;
+    code |= !(e.dist[i] >= 0.0f) ? (1u << (kFirstUserPlane + i)) : 0u;
+  }
+  if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(c.w))
+    code |= kNotFinite;
+  e.code = code;
+  return e;
+}
+
+bool same(float a, float b) {
+  return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+}
+
+} // namespace
+
+TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWindow bit for bit",
+          "[raster][isa]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> coord(-3.0f, 3.0f);
+  std::vector<glm::vec3> positions;
+  for (int i = 0; i < 1500; ++i)
+    positions.emplace_back(coord(rng), coord(rng), coord(rng));
+  // Vertices on the eye plane, behind it, far outside the guard band, and not finite.
+  positions.emplace_back(0.0f, 0.0f, 2.0f);
+  positions.emplace_back(0.5f, -0.5f, 2.0f + 1e-7f);
+  positions.emplace_back(1e30f, 1.0f, -1.0f);
+  positions.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f);
+  positions.emplace_back(0.0f, std::numeric_limits<float>::infinity(), 0.0f);
+
+  DrawCall d;
+  d.positions = positions;
+  // A perspective matrix whose eye plane is z = 2, slightly rotated, so that w varies.
+  glm::dmat4 m(1.0);
+  m[0] = {1.3, 0.1, 0.02, 0.0};
+  m[1] = {-0.2, 1.1, 0.03, 0.0};
+  m[2] = {0.05, 0.07, -1.01, -0.5};
+  m[3] = {0.1, -0.05, 0.9, 1.0};
+  d.clipFromObject = m;
+  d.eyeFromObject = glm::dmat4(1.0);
+  d.clipPlanes[1] = {0.3, -1.0, 0.2, 0.4};
+  d.clipPlanes[5] = {-0.7, 0.1, 1.0, 1.5};
+  d.clipPlaneMask = (1u << 1) | (1u << 5);
+
+  const Viewport vp = makeViewport(1024, 768);
+  // The set exercises both paths: inside every plane, and outside some.
+  int inside = 0;
+  for (const glm::vec3& p : positions)
+    inside += reference(d, vp, p).code == 0;
+  REQUIRE(inside > 100);
+  REQUIRE(inside < static_cast<int>(positions.size()) - 100);
+  for (Isa isa : supportedIsas()) {
+    CAPTURE(toString(isa));
+    const TransformVerticesFn kernel = kernels(isa).transformVertices;
+    // Every start and length of a short range (partial groups of every size), then all.
+    for (size_t first : {size_t(0), size_t(3), size_t(17)})
+      for (size_t last : {first, first + 1, first + 5, first + 8, first + 13, positions.size()}) {
+        TransformedVertices tv;
+        const size_t n = positions.size();
+        tv.clip.assign(n, glm::vec4(-7.0f));
+        tv.outcodes.assign(n, 0xDEADu);
+        tv.planeDistances.assign(n * kMaxClipPlanes, -7.0f);
+        tv.windowXY.assign(n, glm::i32vec2(-7));
+        tv.windowZW.assign(n, glm::dvec2(-7.0));
+        kernel(d, vp, first, last, tv);
+        for (size_t v = 0; v < n; ++v) {
+          CAPTURE(first, last, v);
+          if (v < first || v >= last) { // untouched
+            REQUIRE(tv.outcodes[v] == 0xDEADu);
+            REQUIRE(tv.windowXY[v] == glm::i32vec2(-7));
+            continue;
+          }
+          const Expected e = reference(d, vp, positions[v]);
+          REQUIRE(tv.outcodes[v] == e.code);
+          for (int k = 0; k < 4; ++k)
+            REQUIRE(same(tv.clip[v][k], e.clip[k]));
+          for (int i = 0; i < kMaxClipPlanes; ++i)
+            REQUIRE(
+                same(tv.planeDistances[i * n + v], (d.clipPlaneMask >> i) & 1 ? e.dist[i] : 0.0f));
+          if (e.code == 0) {
+            const WindowVertex w = toWindow(e.clip, vp);
+            REQUIRE(tv.windowXY[v] == w.XY);
+            REQUIRE(std::bit_cast<uint64_t>(tv.windowZW[v].x) == std::bit_cast<uint64_t>(w.z));
+            REQUIRE(std::bit_cast<uint64_t>(tv.windowZW[v].y) == std::bit_cast<uint64_t>(w.invW));
+          }
+        }
+      }
+  }
+}
