@@ -56,6 +56,68 @@ TEST_CASE("bounding boxes at every offset and size around block and tile edges m
   }
 }
 
+TEST_CASE("tiny triangles across block and tile edges, under every depth function and write "
+          "mask, match scalar",
+          "[raster][isa]") {
+  // Triangles of up to 5 pixels (the SIMD targets draw those of up to 4 x N/4 pixels in one
+  // lane group, the scalar target block by block), three layers deep so that the depth
+  // test decides, around the 8-pixel blocks and 16-pixel tiles; and long slivers whose
+  // box on the target is small only because the target clamps it.
+  const int W = 72, H = 56;
+  const glm::dmat4 m = clipFromWindow(W, H);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Mesh mesh;
+  for (int layer = 0; layer < 3; ++layer)
+    for (int i = 0; i < 900; ++i) {
+      const float cx = 14.0f + 48.0f * unit(rng), cy = 12.0f + 36.0f * unit(rng);
+      const float r = 0.3f + 2.2f * unit(rng);
+      auto corner = [&] {
+        return glm::vec3(cx + r * (2 * unit(rng) - 1), cy + r * (2 * unit(rng) - 1),
+                         0.3f * layer + 0.2f * unit(rng) - 0.5f);
+      };
+      mesh.triangle(corner(), corner(), corner());
+    }
+  mesh.triangle({-400.0f, 1.5f, 0.0f}, {2.5f, 0.2f, 0.0f}, {2.0f, 2.8f, 0.0f});
+  mesh.triangle({W - 1.5f, H - 2.5f, 0.1f}, {W + 600.0f, H - 1.0f, 0.1f},
+                {W - 0.2f, H + 500.0f, 0.1f});
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    mesh.colors.push_back({unit(rng), unit(rng), unit(rng), 1.0f});
+    mesh.normals.push_back(glm::normalize(glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, 1.0f)));
+  }
+  struct Case {
+    DepthFunc func;
+    bool test, depthWrite, colorWrite;
+    Shading shading;
+  };
+  const Case cases[] = {{DepthFunc::Less, true, true, true, Shading::Lambert},
+                        {DepthFunc::LessEqual, true, true, true, Shading::Gouraud},
+                        {DepthFunc::Less, true, false, true, Shading::Lambert},
+                        {DepthFunc::Always, true, true, true, Shading::Flat},
+                        {DepthFunc::NotEqual, true, false, true, Shading::Gouraud},
+                        {DepthFunc::Less, false, true, true, Shading::Lambert},
+                        {DepthFunc::Less, true, true, false, Shading::Lambert}};
+  for (const Case& c : cases) {
+    DrawState s;
+    s.depthFunc = c.func;
+    s.depthTest = c.test;
+    s.depthWrite = c.depthWrite;
+    s.colorWrite = c.colorWrite;
+    s.shading = c.shading;
+    const Render ref =
+        render(W, H, {mesh.draw(m, s)}, {.isa = Isa::Scalar, .threads = 1, .tileSize = 16});
+    REQUIRE(ref.stats.pixelsShaded > 1000);
+    for (Isa isa : supportedIsas())
+      for (int tile : {8, 16, 64}) {
+        INFO(toString(isa) << ", tile " << tile << ", depth function " << int(c.func));
+        const Render r =
+            render(W, H, {mesh.draw(m, s)}, {.isa = isa, .threads = 2, .tileSize = tile});
+        requireIdentical(ref.fb, r.fb);
+        REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
+      }
+  }
+}
+
 TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile sizes",
           "[raster][isa]") {
   const int W = 200, H = 152;
