@@ -265,9 +265,14 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
     // Rounds: every configuration one frame per round.
     for (int round = 0; round < o.warmup + o.frames; ++round)
       for (Runner& r : runners) {
-        // Every frame starts from a quiet machine: the threads of the previous one (TBB's
-        // spinning workers, llvmpipe's rasteriser threads) have gone to sleep.
+        // Every configuration starts from a quiet machine: the threads of the previous one
+        // (TBB's spinning workers, llvmpipe's rasteriser threads) have gone to sleep. Then
+        // the lead-in frames wake its own threads, and the timed frame follows at once, as
+        // in continuous rendering: after the pause alone, the second core took so long to
+        // join that ours drew the paper's scene at one thread's speed (7.8 ms, not 4.7).
         std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
+        for (int k = 0; k < o.leadIn; ++k)
+          r.frame();
         const auto t0 = Clock::now();
         r.frame();
         const double ms = msSince(t0);

@@ -18,6 +18,8 @@ std::string runBench(const BenchRequest& req) {
     o.frames = req.frames;
   if (req.warmup >= 0)
     o.warmup = req.warmup;
+  if (req.leadIn >= 0)
+    o.leadIn = req.leadIn;
   o.maxTriangles = req.maxTriangles;
   o.progress = req.progress;
   if (const char* p = std::getenv("RTB_BENCH_PAUSE_MS"))
@@ -40,6 +42,8 @@ std::string runBench(const BenchRequest& req) {
     j["shard"] = {req.shardIndex, req.shardCount};
     j["frames"] = o.frames;
     j["warmup"] = o.warmup;
+    j["lead_in"] = o.leadIn;
+    j["pause_ms"] = o.pauseMs;
     j["max_triangles"] = o.maxTriangles;
     j["rows"] = rows.size();
     std::ofstream(out.temp("machine.json")) << j.dump(2) << "\n";

@@ -133,6 +133,11 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--warmup", benchReq.warmup, "Warm-up frames per configuration")
       ->check(CLI::Range(0, 100));
   benchCmd
+      ->add_option("--lead-in", benchReq.leadIn,
+                   "Untimed frames right before each timed frame (default 1; 0: timed frames "
+                   "start after the pause, their threads asleep)")
+      ->check(CLI::Range(0, 100));
+  benchCmd
       ->add_option("--max-triangles", benchReq.maxTriangles,
                    "Cap every triangle budget (small runs)")
       ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));

@@ -55,6 +55,10 @@ struct Row {
 struct Options {
   int frames = 7, warmup = 2;
   int pauseMs = 20;          // before every frame, untimed
+  // Untimed frames drawn right before each timed one, back to back with it: the timed
+  // frame is then one of continuous rendering, its backend's threads awake (0: every
+  // timed frame starts after the pause, its threads asleep).
+  int leadIn = 1;
   uint64_t maxTriangles = 0; // > 0: caps every budget (tiny runs in tests)
   int shardIndex = 0, shardCount = 1;
   bool progress = true; // a progress bar on standard error when it is a terminal
