@@ -136,17 +136,17 @@ int main(int argc, char** argv) {
     for (Config& c : configs)
       c.ms.push_back(frame(c));
 
-  std::printf("%-30s %-7s %7s %9s %9s %9s %9s %9s   stages of the last frame, ms: vertex clip "
-              "setup+bin raster\n",
+  std::printf("%-30s %-7s %7s %9s %9s %9s %9s %9s   stages of the last frame, ms: vertex "
+              "clip+setup+bin raster\n",
               "scene", "isa", "threads", "median ms", "min ms", "max ms", "Mtri/s", "Mpix/s");
   for (Config& c : configs) {
     std::sort(c.ms.begin(), c.ms.end());
     const double med = c.ms[c.ms.size() / 2];
-    std::printf("%-30s %-7s %7d %9.2f %9.2f %9.2f %9.1f %9.1f   %.2f %.2f %.2f %.2f\n",
+    std::printf("%-30s %-7s %7d %9.2f %9.2f %9.2f %9.1f %9.1f   %.2f %.2f %.2f\n",
                 c.scene->name.c_str(), std::string(raster::toString(c.isa)).c_str(), c.threads, med,
                 c.ms.front(), c.ms.back(), static_cast<double>(c.scene->triangles) / med / 1e3,
-                static_cast<double>(c.fragments) / med / 1e3, c.stages.vertex, c.stages.clip,
-                c.stages.setupBin, c.stages.rasterize);
+                static_cast<double>(c.fragments) / med / 1e3, c.stages.vertex,
+                c.stages.clipSetupBin, c.stages.rasterize);
   }
   return 0;
 }

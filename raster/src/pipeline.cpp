@@ -157,7 +157,10 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
     });
     stats.ms.vertex = msSince(t0);
 
-    // clip
+    // clip, setup and bin, chunk by chunk of the submitted triangles, in one task each:
+    // the clipper's output goes straight to setup while it is in the core's cache, and
+    // each triangle is binned as it is set up, its record streamed to memory (stages.h):
+    // bins[chunk][tile] lists indices into setupParts[chunk]
     t0 = Clock::now();
     struct Chunk {
       uint32_t draw, first, last;
@@ -168,30 +171,13 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
       for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
         chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
     }
-    m.clipParts.resize(chunks.size());
-    tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-      ClipOutput& out = m.clipParts[c];
-      out.clear();
-      const Chunk& ch = chunks[c];
-      out.draw = ch.draw;
-      clipTriangles(draws[ch.draw], m.vertices[ch.draw], vp, ch.first, ch.last, out);
-    });
-    for (const ClipOutput& part : m.clipParts) {
-      stats.clipped += part.needClipping;
-      stats.afterClip += part.refs.size();
-    }
-    stats.ms.clip = msSince(t0);
-
-    // setup and bin, chunk by chunk of the clipper's output: each triangle is binned as
-    // it is set up, and its record streamed to memory (stages.h): bins[chunk][tile]
-    // lists indices into setupParts[chunk]
-    t0 = Clock::now();
     const size_t nChunks = chunks.size();
     TileGrid grid;
     grid.tileSize = options_.tileSize;
     grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
     grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
     const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
+    m.clipParts.resize(nChunks);
     m.setupParts.resize(nChunks);
     m.bins.resize(nChunks);
     std::vector<SetupCounts> setupCounts(nChunks);
@@ -199,21 +185,28 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
         tbb::blocked_range<size_t>(0, nChunks, 1),
         [&](const tbb::blocked_range<size_t>& range) {
           for (size_t c = range.begin(); c != range.end(); ++c) {
+            const Chunk& ch = chunks[c];
+            ClipOutput& part = m.clipParts[c];
+            part.clear();
+            part.draw = ch.draw;
+            clipTriangles(draws[ch.draw], m.vertices[ch.draw], vp, ch.first, ch.last, part);
             auto& b = m.bins[c];
             b.resize(tiles);
             for (auto& v : b)
               v.clear();
-            const ClipOutput& part = m.clipParts[c];
-            setupTriangles(part, draws[part.draw], m.vertices[part.draw], vp, grid, m.setupParts[c],
-                           b, setupCounts[c]);
+            setupTriangles(part, draws[ch.draw], m.vertices[ch.draw], vp, grid, m.setupParts[c], b,
+                           setupCounts[c]);
           }
         },
         tbb::simple_partitioner());
     uint64_t culled = 0;
-    for (const SetupCounts& c : setupCounts)
-      culled += c.culled;
+    for (size_t c = 0; c < nChunks; ++c) {
+      stats.clipped += m.clipParts[c].needClipping;
+      stats.afterClip += m.clipParts[c].refs.size();
+      culled += setupCounts[c].culled;
+    }
     stats.afterCull = stats.afterClip - culled;
-    stats.ms.setupBin = msSince(t0);
+    stats.ms.clipSetupBin = msSince(t0);
 
     // (clear ->) rasterise -> depth -> shade, tile by tile
     t0 = Clock::now();

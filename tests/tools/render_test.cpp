@@ -46,7 +46,7 @@ TEST_CASE("rtb render writes the default frame and its report", "[tools][render]
   const int submitted = j.at("triangles").at("submitted").get<int>();
   REQUIRE(std::abs(submitted - 2 - 124355) < 124355 / 100);
   REQUIRE(j.at("triangles").at("after_culling").get<int>() > 0);
-  for (const char* stage : {"vertex", "clip", "setup_bin", "rasterize_depth_shade", "resolve"})
+  for (const char* stage : {"vertex", "clip_setup_bin", "rasterize_depth_shade", "resolve"})
     REQUIRE(j.at("ms").at(stage).is_number());
   // The images: the mesh is in view, and the prim ids are exact uint32.
   auto in = OIIO::ImageInput::open((out / "prim.exr").string());

@@ -97,9 +97,11 @@ RenderResult runRender(const RenderRequest& req) {
                     {"needed_clipping", stats.clipped}};
   j["fragments"] = stats.pixelsShaded;
   j["primitive_none"] = raster::kNoPrimitive;
-  j["ms"] = {{"vertex", stats.ms.vertex},      {"clip", stats.ms.clip},
-             {"setup_bin", stats.ms.setupBin}, {"rasterize_depth_shade", stats.ms.rasterize},
-             {"resolve", resolveMs},           {"total", stats.ms.total() + resolveMs}};
+  j["ms"] = {{"vertex", stats.ms.vertex},
+             {"clip_setup_bin", stats.ms.clipSetupBin},
+             {"rasterize_depth_shade", stats.ms.rasterize},
+             {"resolve", resolveMs},
+             {"total", stats.ms.total() + resolveMs}};
 
   makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);

@@ -31,11 +31,12 @@ struct RasterOptions {
   int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
 };
 
-// Milliseconds per stage. Setup and bin run together, each triangle binned as it is set
-// up (docs/raster.md), and are timed together.
+// Milliseconds per stage. Clip, setup and bin run together, chunk by chunk, each triangle
+// set up as it leaves the clipper and binned as it is set up (docs/raster.md), and are
+// timed together.
 struct StageTimes {
-  double vertex = 0, clip = 0, setupBin = 0, rasterize = 0;
-  double total() const { return vertex + clip + setupBin + rasterize; }
+  double vertex = 0, clipSetupBin = 0, rasterize = 0;
+  double total() const { return vertex + clipSetupBin + rasterize; }
 };
 
 struct FrameStats {
