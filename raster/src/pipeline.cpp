@@ -239,7 +239,9 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
         in.state = &d.state;
         in.hasColors = !d.colors.empty();
         in.hasNormals = !d.normals.empty();
-        const bool hasUvs = !d.uvs.empty();
+        in.colors = d.colors.data();
+        in.normals = d.normals.data();
+        in.uvs = d.uvs.data();
         in.light = lights[m.clipParts[c].draw];
         for (size_t j = 0; j < bin.size(); ++j) {
           // The records were streamed to memory by setup: ask for a later one early.
@@ -249,15 +251,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
             __builtin_prefetch(ahead + sizeof(TriangleSetup) - 1);
           }
           const TriangleSetup& t = setups[bin[j]];
-          const uint32_t* idx = &d.indices[3 * size_t(t.triangle)];
-          for (int k = 0; k < 3; ++k) {
-            if (in.hasColors)
-              in.colors[k] = d.colors[idx[k]];
-            if (in.hasNormals)
-              in.normals[k] = d.normals[idx[k]];
-            if (hasUvs)
-              in.uvs[k] = d.uvs[idx[k]];
-          }
+          in.idx = &d.indices[3 * size_t(t.triangle)];
           in.primitiveId = d.primitiveBase + t.triangle;
           written[tile] += m.kernel.rasterizeTriangle(t, in, rect, fb);
         }

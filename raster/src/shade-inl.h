@@ -50,7 +50,7 @@ struct Rgba {
 // ambient + (1 - ambient) max(0, n . l), n the normalised interpolated normal.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V lambertFactor(D d, const ShadeInputs& in, const Bary<D>& b) {
-  const glm::vec3* n = in.normals;
+  const glm::vec3 n[3] = {in.normals[in.idx[0]], in.normals[in.idx[1]], in.normals[in.idx[2]]};
   const V nx = mix3(d, b, n[0].x, n[1].x, n[2].x);
   const V ny = mix3(d, b, n[0].y, n[1].y, n[2].y);
   const V nz = mix3(d, b, n[0].z, n[1].z, n[2].z);
@@ -96,7 +96,7 @@ HWY_INLINE Rgba<D> sampleTexture(D d, const TriangleSetup& t, const ShadeInputs&
   const hn::RebindToUnsigned<D> du;
   using VI = hn::Vec<decltype(di)>;
   const Texture& tex = *in.state->texture;
-  const glm::vec2* uv = in.uvs;
+  const glm::vec2 uv[3] = {in.uvs[in.idx[0]], in.uvs[in.idx[1]], in.uvs[in.idx[2]]};
   const V u = mix3(d, b, uv[0].x, uv[1].x, uv[2].x);
   const V v = mix3(d, b, uv[0].y, uv[1].y, uv[2].y);
 
@@ -205,7 +205,7 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     return packColor(d, c);
   }
   const Bary<D> b = interpolateBary(d, t, x, y);
-  const glm::vec4* vc = in.colors;
+  const glm::vec4* vc = in.colors; // indexed by in.idx where used
   if (s.shading == Shading::Textured) {
     c = sampleTexture(d, t, in, b, x, y);
     c.r = hn::Mul(c.r, hn::Set(d, s.color.r));
@@ -218,10 +218,11 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.b = hn::Set(d, s.color.b * 255.0f);
     c.a = hn::Set(d, s.color.a * 255.0f);
   } else {
-    c.r = hn::Mul(mix3(d, b, vc[0].r, vc[1].r, vc[2].r), k255);
-    c.g = hn::Mul(mix3(d, b, vc[0].g, vc[1].g, vc[2].g), k255);
-    c.b = hn::Mul(mix3(d, b, vc[0].b, vc[1].b, vc[2].b), k255);
-    c.a = hn::Mul(mix3(d, b, vc[0].a, vc[1].a, vc[2].a), k255);
+    const glm::vec4 &c0 = vc[in.idx[0]], &c1 = vc[in.idx[1]], &c2 = vc[in.idx[2]];
+    c.r = hn::Mul(mix3(d, b, c0.r, c1.r, c2.r), k255);
+    c.g = hn::Mul(mix3(d, b, c0.g, c1.g, c2.g), k255);
+    c.b = hn::Mul(mix3(d, b, c0.b, c1.b, c2.b), k255);
+    c.a = hn::Mul(mix3(d, b, c0.a, c1.a, c2.a), k255);
   }
   if ((s.shading == Shading::Lambert || s.shading == Shading::Textured) && in.hasNormals) {
     const V f = lambertFactor(d, in, b);

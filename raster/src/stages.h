@@ -146,9 +146,12 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
 // rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
 struct ShadeInputs {
   const DrawState* state;
-  glm::vec4 colors[3];  // per vertex, when hasColors (else the draw's colour is used)
-  glm::vec3 normals[3]; // per vertex, when hasNormals
-  glm::vec2 uvs[3];     // per vertex, when the draw has them
+  // The draw's attributes and the triangle's three indices into them, read only when a
+  // fragment is shaded (a triangle that the depth test rejects never loads them).
+  const glm::vec4* colors;  // per vertex, when hasColors (else the draw's colour is used)
+  const glm::vec3* normals; // per vertex, when hasNormals
+  const glm::vec2* uvs;     // per vertex, when the draw has them
+  const uint32_t* idx;
   bool hasColors, hasNormals;
   glm::vec3 light; // normalised
   uint32_t primitiveId;
