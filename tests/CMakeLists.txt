@@ -15,7 +15,7 @@ add_executable(rtb_tests
   raster/clip_test.cpp
   raster/interpolation_test.cpp
   raster/isa_test.cpp
-  raster/vertex_stage_test.cpp
+  raster/stages_test.cpp
   scene/mesh_test.cpp
   scene/phantom_test.cpp
   scene/scene_file_test.cpp

@@ -6,14 +6,18 @@
 
 namespace raster::detail {
 
-void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
-                 std::vector<std::vector<uint32_t>>& bins) {
+TileGrid makeTileGrid(int tileSize, int width, int height) {
+  TileGrid grid;
+  grid.tileSize = tileSize;
+  grid.tilesX = (width + tileSize - 1) / tileSize;
+  grid.tilesY = (height + tileSize - 1) / tileSize;
+  grid.reciprocal = ((uint64_t(1) << 32) + tileSize - 1) / tileSize;
+  return grid;
+}
+
+void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid& grid, int tx0,
+                         int tx1, int ty0, int ty1, std::vector<std::vector<uint32_t>>& bins) {
   const int ts = grid.tileSize;
-  const int tx0 = t.minX / ts, tx1 = t.maxX / ts, ty0 = t.minY / ts, ty1 = t.maxY / ts;
-  if (tx0 == tx1 && ty0 == ty1) {
-    bins[static_cast<size_t>(ty0) * grid.tilesX + tx0].push_back(index);
-    return;
-  }
   for (int ty = ty0; ty <= ty1; ++ty)
     for (int tx = tx0; tx <= tx1; ++tx) {
       // The pixel centres of the tile within the bounding box: reject the tile if

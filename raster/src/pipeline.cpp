@@ -172,10 +172,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
         chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
     }
     const size_t nChunks = chunks.size();
-    TileGrid grid;
-    grid.tileSize = options_.tileSize;
-    grid.tilesX = (fb.width() + grid.tileSize - 1) / grid.tileSize;
-    grid.tilesY = (fb.height() + grid.tileSize - 1) / grid.tileSize;
+    const TileGrid grid = makeTileGrid(options_.tileSize, fb.width(), fb.height());
     const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
     m.clipParts.resize(nChunks);
     m.setupParts.resize(nChunks);

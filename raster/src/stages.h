@@ -130,10 +130,30 @@ struct SetupCounts {
 struct TileGrid {
   int tileSize = 64;
   int tilesX = 0, tilesY = 0;
+  // ceil(2^32 / tileSize): pixel / tileSize as a multiplication, exact for pixels below
+  // 2^24 (the error of the reciprocal is below tileSize <= 256), without a division per
+  // triangle.
+  uint64_t reciprocal = 0;
+  int tileOf(int pixel) const {
+    return static_cast<int>((static_cast<uint64_t>(pixel) * reciprocal) >> 32);
+  }
 };
+TileGrid makeTileGrid(int tileSize, int width, int height);
+
+// The tiles of a triangle whose bounding box spans several (bin.cpp).
+void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid& grid, int tx0,
+                         int tx1, int ty0, int ty1, std::vector<std::vector<uint32_t>>& bins);
+
 // Appends index to bins[t] for every tile t the triangle may cover.
-void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
-                 std::vector<std::vector<uint32_t>>& bins);
+inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
+                        std::vector<std::vector<uint32_t>>& bins) {
+  const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
+  const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
+  if (tx0 == tx1 && ty0 == ty1)
+    bins[static_cast<size_t>(ty0) * grid.tilesX + tx0].push_back(index);
+  else
+    binTriangleSpanning(t, index, grid, tx0, tx1, ty0, ty1, bins);
+}
 
 // Sets up the clipper's triangles and bins each as it is set up; culled ones are left
 // out. out holds the set-up records, indexed by the bins (it only grows: its size is a

@@ -1,7 +1,9 @@
-// The vertex stage's SIMD kernels (raster/src/vertex-inl.h) against a scalar statement
-// of what they compute: the clip-space position in glm's order, the outcodes, the user
-// planes' distances and, for vertices inside every plane, the clipper's own toWindow, bit
-// for bit, on every target the CPU has, for every length of the last partial group.
+// The internal stages (raster/src/stages.h) against plain statements of what they compute.
+//
+// The vertex stage's SIMD kernels (raster/src/vertex-inl.h): the clip-space position in glm's
+// order, the outcodes, the user planes' distances and, for vertices inside every plane, the
+// clipper's own toWindow, bit for bit, on every target the CPU has, for every length of the last
+// partial group.
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -126,5 +128,16 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
           }
         }
       }
+  }
+}
+
+TEST_CASE("a pixel's tile by the grid's reciprocal equals the division for every tile size",
+          "[raster]") {
+  for (int size = kBlockSize; size <= 256; size += kBlockSize) {
+    const TileGrid grid = makeTileGrid(size, kMaxTargetSize, kMaxTargetSize);
+    for (int pixel = 0; pixel <= kMaxTargetSize; ++pixel)
+      if (grid.tileOf(pixel) != pixel / size)
+        FAIL("tile size " << size << ", pixel " << pixel);
+    REQUIRE(grid.tilesX == (kMaxTargetSize + size - 1) / size);
   }
 }
