@@ -35,11 +35,12 @@ inline bool isSmall(const TriangleSetup& t) {
   return small;
 }
 
-// A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile fit one lane group of
-// 4 x (N / 4) pixels, in one pass: no block classification, one coverage test, the depth
-// values gathered from up to four blocks, and the passing fragments written one by one.
-// The same integers and the same floating-point operations as the block path, lane for
-// lane, so the result is the same bit for bit.
+// A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile are at most 8 wide
+// (4 with 4-lane vectors): lane groups of a window 4 or 8 pixels wide and N / 4 or N / 8
+// rows high, laid over the box row group by row group: no block classification, one
+// coverage test per group, the depth values gathered across blocks, and the passing
+// fragments written one by one. The same integers and the same floating-point operations
+// as the block path, lane for lane, so the result is the same bit for bit.
 template <class D>
 HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInputs& in, int x0,
                                    int x1, int y0, int y1, Framebuffer& fb) {
@@ -48,63 +49,73 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   using V = hn::Vec<D>;
   using VI = hn::Vec<decltype(di)>;
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(float);
-  const size_t N = hn::Lanes(d);
+  const int N = static_cast<int>(hn::Lanes(d));
   const DrawState& s = *in.state;
-
-  const VI lane = hn::Iota(di, 0);
-  const VI dx = hn::And(lane, hn::Set(di, 3)), dy = hn::ShiftRight<2>(lane);
-  auto mask = hn::And(hn::Gt(hn::Set(di, x1 - x0), dx), hn::Gt(hn::Set(di, y1 - y0), dy));
-  for (int e = 0; e < 3; ++e) {
-    const int32_t f0 = static_cast<int32_t>(int64_t(t.A[e]) * x0 + int64_t(t.B[e]) * y0 + t.K[e]);
-    const VI f = hn::Add(hn::Add(hn::Set(di, f0), hn::Mul(hn::Set(di, t.A[e]), dx)),
-                         hn::Mul(hn::Set(di, t.B[e]), dy));
-    mask = hn::And(mask, hn::Gt(f, hn::Set(di, -1))); // F >= 0
-  }
-  if (hn::AllFalse(di, mask))
-    return 0;
-  // Lanes outside the box address the first pixel (read, never written).
-  const VI px = hn::IfThenElse(mask, hn::Add(hn::Set(di, x0), dx), hn::Set(di, x0));
-  const VI py = hn::IfThenElse(mask, hn::Add(hn::Set(di, y0), dy), hn::Set(di, y0));
-  const VI k7 = hn::Set(di, kBlockSize - 1);
-  const VI block =
-      hn::Add(hn::Mul(hn::ShiftRight<3>(py), hn::Set(di, fb.blocksX())), hn::ShiftRight<3>(px));
-  const VI offset =
-      hn::Add(hn::ShiftLeft<6>(block), hn::Add(hn::ShiftLeft<3>(hn::And(py, k7)), hn::And(px, k7)));
-  const V half = hn::Set(d, 0.5f);
-  const V x = hn::Add(hn::ConvertTo(d, hn::Sub(px, hn::Set(di, t.minX))), half);
-  const V y = hn::Add(hn::ConvertTo(d, hn::Sub(py, hn::Set(di, t.minY))), half);
-  auto fmask = hn::RebindMask(d, mask);
-  const V z = depthAt(d, t.depth, x, y);
-  float* depth = fb.depthData();
-  if (s.depthTest) {
-    const V stored = hn::GatherIndex(d, depth, offset);
-    fmask = hn::And(fmask, depthPasses(d, s.depthFunc, z, stored));
-    if (hn::AllFalse(d, fmask))
-      return 0;
-  }
-  HWY_ALIGN int32_t off[kMaxN];
-  HWY_ALIGN float zs[kMaxN];
-  HWY_ALIGN uint32_t rgba[kMaxN];
-  hn::Store(offset, di, off);
-  hn::Store(z, d, zs);
-  if (s.colorWrite)
-    hn::Store(shadePixels(d, t, in, x, y), du, rgba);
-  uint8_t bytes[(kMaxN + 7) / 8] = {};
-  hn::StoreMaskBits(d, fmask, bytes);
-  uint64_t bits = 0;
-  for (size_t b = 0; b < (N + 7) / 8; ++b)
-    bits |= uint64_t(bytes[b]) << (8 * b);
   const bool writeDepth = s.depthTest && s.depthWrite;
+  float* depth = fb.depthData();
   uint32_t* color = fb.colorData();
   uint32_t* prim = fb.primData();
-  const uint64_t written = static_cast<uint64_t>(__builtin_popcountll(bits));
-  for (; bits; bits &= bits - 1) {
-    const int i = __builtin_ctzll(bits);
-    if (writeDepth)
-      depth[off[i]] = zs[i];
-    prim[off[i]] = in.primitiveId;
+
+  const int shift = x1 - x0 <= 4 ? 2 : 3; // the window: 4 or 8 pixels wide
+  const int rows = N >> shift;
+  const VI lane = hn::Iota(di, 0);
+  const VI dx = hn::And(lane, hn::Set(di, (1 << shift) - 1));
+  const VI dy0 = hn::ShiftRightSame(lane, shift);
+  const VI inX = hn::VecFromMask(di, hn::Gt(hn::Set(di, x1 - x0), dx));
+  int32_t f0[3];
+  for (int e = 0; e < 3; ++e)
+    f0[e] = static_cast<int32_t>(int64_t(t.A[e]) * x0 + int64_t(t.B[e]) * y0 + t.K[e]);
+  const VI k7 = hn::Set(di, kBlockSize - 1);
+  const V half = hn::Set(d, 0.5f);
+  uint64_t written = 0;
+  for (int gy = 0; gy < y1 - y0; gy += rows) {
+    const VI dy = hn::Add(dy0, hn::Set(di, gy));
+    auto mask = hn::And(hn::MaskFromVec(inX), hn::Gt(hn::Set(di, y1 - y0), dy));
+    for (int e = 0; e < 3; ++e) {
+      const VI f = hn::Add(hn::Add(hn::Set(di, f0[e]), hn::Mul(hn::Set(di, t.A[e]), dx)),
+                           hn::Mul(hn::Set(di, t.B[e]), dy));
+      mask = hn::And(mask, hn::Gt(f, hn::Set(di, -1))); // F >= 0
+    }
+    if (hn::AllFalse(di, mask))
+      continue;
+    // Lanes outside the box address the box's first pixel (read, never written).
+    const VI px = hn::IfThenElse(mask, hn::Add(hn::Set(di, x0), dx), hn::Set(di, x0));
+    const VI py = hn::IfThenElse(mask, hn::Add(hn::Set(di, y0), dy), hn::Set(di, y0));
+    const VI block =
+        hn::Add(hn::Mul(hn::ShiftRight<3>(py), hn::Set(di, fb.blocksX())), hn::ShiftRight<3>(px));
+    const VI offset = hn::Add(hn::ShiftLeft<6>(block),
+                              hn::Add(hn::ShiftLeft<3>(hn::And(py, k7)), hn::And(px, k7)));
+    const V x = hn::Add(hn::ConvertTo(d, hn::Sub(px, hn::Set(di, t.minX))), half);
+    const V y = hn::Add(hn::ConvertTo(d, hn::Sub(py, hn::Set(di, t.minY))), half);
+    auto fmask = hn::RebindMask(d, mask);
+    const V z = depthAt(d, t.depth, x, y);
+    if (s.depthTest) {
+      const V stored = hn::GatherIndex(d, depth, offset);
+      fmask = hn::And(fmask, depthPasses(d, s.depthFunc, z, stored));
+      if (hn::AllFalse(d, fmask))
+        continue;
+    }
+    HWY_ALIGN int32_t off[kMaxN];
+    HWY_ALIGN float zs[kMaxN];
+    HWY_ALIGN uint32_t rgba[kMaxN];
+    hn::Store(offset, di, off);
+    hn::Store(z, d, zs);
     if (s.colorWrite)
-      color[off[i]] = rgba[i];
+      hn::Store(shadePixels(d, t, in, x, y), du, rgba);
+    uint8_t bytes[(kMaxN + 7) / 8] = {};
+    hn::StoreMaskBits(d, fmask, bytes);
+    uint64_t bits = 0;
+    for (int b = 0; b < (N + 7) / 8; ++b)
+      bits |= uint64_t(bytes[b]) << (8 * b);
+    written += static_cast<uint64_t>(__builtin_popcountll(bits));
+    for (; bits; bits &= bits - 1) {
+      const int i = __builtin_ctzll(bits);
+      if (writeDepth)
+        depth[off[i]] = zs[i];
+      prim[off[i]] = in.primitiveId;
+      if (s.colorWrite)
+        color[off[i]] = rgba[i];
+    }
   }
   return written;
 }
@@ -122,7 +133,7 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
   const int y0 = std::max(int(t.minY), rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
   if (x0 >= x1 || y0 >= y1)
     return 0;
-  if (N >= 4 && x1 - x0 <= 4 && y1 - y0 <= N / 4 && isSmall(t))
+  if (N >= 4 && x1 - x0 <= std::min(N, 8) && isSmall(t))
     return rasterizeSmall(d, t, in, x0, x1, y0, y1, fb);
   const DrawState& s = *in.state;
   const bool writeDepth = s.depthTest && s.depthWrite;

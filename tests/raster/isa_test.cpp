@@ -59,8 +59,8 @@ TEST_CASE("bounding boxes at every offset and size around block and tile edges m
 TEST_CASE("tiny triangles across block and tile edges, under every depth function and write "
           "mask, match scalar",
           "[raster][isa]") {
-  // Triangles of up to 5 pixels (the SIMD targets draw those of up to 4 x N/4 pixels in one
-  // lane group, the scalar target block by block), three layers deep so that the depth
+  // Triangles of up to 10 pixels (the SIMD targets draw those up to 8 pixels wide in lane
+  // groups laid over their box, the scalar target block by block), three layers deep so the depth
   // test decides, around the 8-pixel blocks and 16-pixel tiles; and long slivers whose
   // box on the target is small only because the target clamps it.
   const int W = 72, H = 56;
@@ -71,7 +71,7 @@ TEST_CASE("tiny triangles across block and tile edges, under every depth functio
   for (int layer = 0; layer < 3; ++layer)
     for (int i = 0; i < 900; ++i) {
       const float cx = 14.0f + 48.0f * unit(rng), cy = 12.0f + 36.0f * unit(rng);
-      const float r = 0.3f + 2.2f * unit(rng);
+      const float r = 0.3f + (i % 3 == 0 ? 4.5f : 2.2f) * unit(rng);
       auto corner = [&] {
         return glm::vec3(cx + r * (2 * unit(rng) - 1), cy + r * (2 * unit(rng) - 1),
                          0.3f * layer + 0.2f * unit(rng) - 0.5f);
