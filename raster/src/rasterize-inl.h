@@ -35,12 +35,12 @@ inline bool isSmall(const TriangleSetup& t) {
   return small;
 }
 
-// A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile are at most 8 wide
-// (4 with 4-lane vectors): lane groups of a window 4 or 8 pixels wide and N / 4 or N / 8
-// rows high, laid over the box row group by row group: no block classification, one
-// coverage test per group, the depth values gathered across blocks, and the passing
-// fragments written one by one. The same integers and the same floating-point operations
-// as the block path, lane for lane, so the result is the same bit for bit.
+// A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile are at most N wide
+// (and the triangle under 16 pixels a side): lane groups of a window 4, 8 or 16 pixels wide
+// and N / 4, N / 8 or N / 16 rows high, laid over the box row group by row group: no block
+// classification, one coverage test per group, the depth values gathered across blocks,
+// and the passing fragments written one by one. The same integers and the same floating-point
+// operations as the block path, lane for lane, so the result is the same bit for bit.
 template <class D>
 HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInputs& in, int x0,
                                    int x1, int y0, int y1, Framebuffer& fb) {
@@ -56,7 +56,7 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   uint32_t* color = fb.colorData();
   uint32_t* prim = fb.primData();
 
-  const int shift = x1 - x0 <= 4 ? 2 : 3; // the window: 4 or 8 pixels wide
+  const int shift = x1 - x0 <= 4 ? 2 : x1 - x0 <= 8 ? 3 : 4; // the window: 4, 8 or 16 pixels wide
   const int rows = N >> shift;
   const VI lane = hn::Iota(di, 0);
   const VI dx = hn::And(lane, hn::Set(di, (1 << shift) - 1));
@@ -133,7 +133,7 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
   const int y0 = std::max(int(t.minY), rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
   if (x0 >= x1 || y0 >= y1)
     return 0;
-  if (N >= 4 && x1 - x0 <= std::min(N, 8) && isSmall(t))
+  if (N >= 4 && x1 - x0 <= N && isSmall(t))
     return rasterizeSmall(d, t, in, x0, x1, y0, y1, fb);
   const DrawState& s = *in.state;
   const bool writeDepth = s.depthTest && s.depthWrite;

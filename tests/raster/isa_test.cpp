@@ -59,7 +59,7 @@ TEST_CASE("bounding boxes at every offset and size around block and tile edges m
 TEST_CASE("tiny triangles across block and tile edges, under every depth function and write "
           "mask, match scalar",
           "[raster][isa]") {
-  // Triangles of up to 10 pixels (the SIMD targets draw those up to 8 pixels wide in lane
+  // Triangles of up to 10 pixels (the SIMD targets draw those up to N pixels wide in lane
   // groups laid over their box, the scalar target block by block), three layers deep so the depth
   // test decides, around the 8-pixel blocks and 16-pixel tiles; and long slivers whose
   // box on the target is small only because the target clamps it.
