@@ -114,6 +114,15 @@ def main():
         if pts:
             ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
                     linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
+    culled = first_group(rows, lambda r: timing(r) and main(r) and r["features"] == "lambert+cull"
+                         and r["width"] == 1024 and r["height"] == 768,
+                         lambda r: (r["scene"], r["triangles"]))
+    for (backend, scene), marker in [((b, s), m) for b in COLORS for s, m in (("phantom", "o"), ("sphere", "s"))]:
+        pts = sorted((r["triangles"], r["mtri_per_s"]) for r in culled
+                     if r["backend"] == backend and r["scene"] == scene)
+        if pts:
+            ax.plot(*zip(*pts), marker=marker, color=COLORS[backend], alpha=0.5, linestyle=":",
+                    markerfacecolor="none", label=f"{backend}, {scene}, back faces culled")
     finish(fig, ax, a.out, "mtri_vs_triangles.png", "triangles", "million triangles per second",
            f"1024x768, Lambert, {n} threads (Embree: trace)")
 
@@ -219,6 +228,10 @@ def write_tables(rows, n, path):
                 groups_of(lambda r: std(r) and r["scene"] == "phantom"), "scene", lambda r: "phantom")
     peers_table("Triangle count: spheres (1024x768, Lambert)",
                 groups_of(lambda r: std(r) and r["scene"] == "sphere"), "scene", lambda r: "sphere")
+    culledRows = lambda r: r["width"] == 1024 and r["height"] == 768 and r["features"] == "lambert+cull"
+    peers_table("Triangle count, back faces culled (1024x768, Lambert, ours and llvmpipe)",
+                groups_of(lambda r: culledRows(r) and r["scene"] in ("phantom", "sphere")), "scene",
+                lambda r: r["scene"])
     peers_table("Resolution: the phantom (124,366 triangles, Lambert)",
                 groups_of(lambda r: r["scene"] == "phantom" and r["features"] == "lambert" and 124000 < r["triangles"] < 125000),
                 "size", lambda r: f"{r['width']}x{r['height']}")

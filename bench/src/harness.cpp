@@ -72,6 +72,9 @@ scene::FrameSpec frameOf(const Group& g, uint64_t maxTriangles) {
     for (scene::FrameItem& it : f.items)
       if (it.shading == raster::Shading::Textured)
         it.shading = raster::Shading::Lambert;
+  if (has(g.features, "cull")) // the meshes are closed: only the table top keeps its back
+    for (scene::FrameItem& it : f.items)
+      it.cullBackFaces = !it.background;
   if (has(g.features, "clip2"))
     for (scene::FrameItem& it : f.items) {
       if (it.background)
@@ -183,6 +186,15 @@ std::vector<Group> fullSweep() {
     const uint64_t t = 20 * (uint64_t(1) << (2 * sub));
     s.push_back({"sphere", t, 1024, 768, "lambert", peers(t)});
   }
+  // The same counts with back faces culled (the meshes are closed: the same picture), ours
+  // and llvmpipe (GL_CULL_FACE); the ray caster has nothing to cull.
+  auto culling = [&] {
+    return std::vector<Backend>{{"ours", n, best}, {"llvmpipe", n, raster::Isa::Scalar}};
+  };
+  for (int k = 10; k <= 22; k += 2)
+    s.push_back({"phantom", uint64_t(1) << k, 1024, 768, "lambert+cull", culling()});
+  for (int sub = 3; sub <= 9; ++sub)
+    s.push_back({"sphere", 20 * (uint64_t(1) << (2 * sub)), 1024, 768, "lambert+cull", culling()});
   // Resolution.
   for (auto [w, h] : {std::pair{640, 480}, {1024, 768}, {1920, 1080}, {3840, 2160}})
     s.push_back({"phantom", 124355, w, h, "lambert", peers(124355)});

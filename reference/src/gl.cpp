@@ -413,6 +413,10 @@ void GlRenderer::Impl::pass(bool ids) {
       glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
     }
     glDepthMask(it.background ? GL_FALSE : GL_TRUE);
+    if (it.cullBackFaces) // GL's default: counter-clockwise in window coordinates is front
+      glEnable(GL_CULL_FACE);
+    else
+      glDisable(GL_CULL_FACE);
     if (ids) {
       glUseProgram(ctx.idProgram());
       attribute(1, 0, 3);

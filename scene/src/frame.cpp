@@ -147,6 +147,7 @@ std::vector<raster::DrawCall> drawCalls(const FrameSpec& f) {
     d.state.shading = it.shading;
     d.state.color = it.color;
     d.state.depthWrite = !it.background;
+    d.state.cullBackFaces = it.cullBackFaces;
     d.state.colorWrite = f.colorWrites;
     d.state.texture = f.texture.get();
     d.state.lightDirection = glm::vec3(it.lightObject);

@@ -277,3 +277,51 @@ TEST_CASE("the rules: each kind of disagreement is counted", "[reference]") {
     CHECK_FALSE(c.colorOk());
   }
 }
+
+TEST_CASE("back-face culling: ours and GL cull alike, and a closed mesh looks the same culled",
+          "[reference]") {
+  auto culled = [](scene::FrameSpec f) {
+    for (scene::FrameItem& it : f.items)
+      it.cullBackFaces = !it.background;
+    return f;
+  };
+  auto channelsApart = [](uint32_t p, uint32_t q) {
+    int worst = 0;
+    for (int k = 0; k < 32; k += 8)
+      worst = std::max(worst, std::abs(int((p >> k) & 255) - int((q >> k) & 255)));
+    return worst;
+  };
+  scene::Scene whole = scene::defaultScene();
+  for (scene::SceneMesh& m : whole.meshes)
+    m.peel = 0.0;
+  // Cut open by two planes per object, the phantom shows its insides: culled, they go, in
+  // ours and in GL alike.
+  scene::FrameSpec open = scene::describeFrame(whole, projection::defaultSite(), 256, 192);
+  addPlanes(open, 2);
+  const scene::FrameSpec openCulled = culled(open);
+  const Image ours = renderOurs(open), oursCulled = renderOurs(openCulled);
+  const Image gl = renderGl(open), glCulled = renderGl(openCulled);
+  size_t changedOurs = 0, changedGl = 0, apart = 0;
+  for (size_t i = 0; i < ours.color.size(); ++i) {
+    changedOurs += channelsApart(ours.color[i], oursCulled.color[i]) > 2;
+    changedGl += channelsApart(gl.color[i], glCulled.color[i]) > 2;
+    apart += channelsApart(oursCulled.color[i], glCulled.color[i]) > 2;
+  }
+  INFO(changedOurs << " pixels changed in ours, " << changedGl << " in GL, " << apart
+                   << " apart culled");
+  CHECK(changedOurs > ours.color.size() / 100);
+  CHECK(changedGl > ours.color.size() / 100);
+  CHECK(apart < changedOurs / 10); // the same faces culled: only edge pixels apart
+  // The whole phantom is closed: culled, it draws fewer fragments and looks the same but
+  // for the odd silhouette pixel where a back face was nearer by a rounding.
+  const scene::FrameSpec closed = scene::describeFrame(whole, projection::defaultSite(), 256, 192);
+  raster::FrameStats sa, sb;
+  const Image c = renderOurs(closed, {}, &sa), d = renderOurs(culled(closed), {}, &sb);
+  size_t differ = 0;
+  for (size_t i = 0; i < c.color.size(); ++i)
+    differ += c.color[i] != d.color[i];
+  INFO(differ << " pixels differ");
+  CHECK(differ <= c.color.size() / 1000);
+  CHECK(sb.afterCull < sa.afterCull);
+  CHECK(sb.pixelsShaded < sa.pixelsShaded);
+}

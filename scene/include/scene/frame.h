@@ -28,6 +28,7 @@ struct FrameItem {
   // Drawn before everything else and writing no depth, so that whatever is drawn later
   // covers it: the table top. At most one background item, the first.
   bool background = false;
+  bool cullBackFaces = false;      // a closed mesh: its back faces are never visible
   std::vector<glm::dvec4> planes;  // user clip planes in the object's frame, keep dot >= 0
   glm::dvec3 lightObject{0, 0, 1}; // unit, towards the light, in the object's frame
   uint32_t primitiveBase = 0;      // primitive id of the item's first triangle
