@@ -203,16 +203,12 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
           if (hn::AllFalse(d, fmask))
             continue;
           if (writeDepth)
-            hn::StoreU(hn::IfThenElse(fmask, z, stored), d, depth + p);
+            hn::BlendedStore(z, fmask, d, depth + p);
         }
         const auto umask = hn::RebindMask(du, fmask);
-        const auto oldPrim = hn::LoadU(du, primOut + p);
-        hn::StoreU(hn::IfThenElse(umask, hn::BitCast(du, prim), oldPrim), du, primOut + p);
-        if (s.colorWrite) {
-          const auto rgba = shadePixels(d, t, in, x, y);
-          const auto old = hn::LoadU(du, color + p);
-          hn::StoreU(hn::IfThenElse(umask, rgba, old), du, color + p);
-        }
+        hn::BlendedStore(hn::BitCast(du, prim), umask, du, primOut + p);
+        if (s.colorWrite)
+          hn::BlendedStore(shadePixels(d, t, in, x, y), umask, du, color + p);
         written += hn::CountTrue(d, fmask);
       }
     }

@@ -69,6 +69,7 @@ TEST_CASE("rtb bench --quick, tiny: the CSV and the machine report", "[tools][be
     CHECK(m.contains(k));
   CHECK_THAT(m.at("gl_renderer").get<std::string>(), Catch::Contains("llvmpipe"));
   CHECK(m.at("rows").get<size_t>() == rows.size() - 1);
+  CHECK(m.at("lead_in").get<int>() == 1); // each timed frame right after an untimed one
 }
 
 TEST_CASE("rtb bench --shard: the slices make the whole sweep", "[tools][bench]") {
@@ -99,8 +100,9 @@ TEST_CASE("rtb bench --shard: the slices make the whole sweep", "[tools][bench]"
 TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
   Scratch s;
   const fs::path out = s.dir / "b";
-  for (const std::string& args : {std::string("--shard 2/2"), std::string("--shard 1"),
-                                  std::string("--quick --full"), std::string("--frames 0")}) {
+  for (const std::string& args :
+       {std::string("--shard 2/2"), std::string("--shard 1"), std::string("--quick --full"),
+        std::string("--frames 0"), std::string("--lead-in -1")}) {
     const testutil::Run r = rtb("bench " + args + " --out \"" + out.string() + "\"");
     INFO(args << ": " << r.err);
     CHECK(r.exitCode == 2);
