@@ -101,28 +101,28 @@ def main():
     order = ["scalar", "sse4", "avx2", "avx512"]
     best = max((r["isa"] for r in rows if r["backend"] == "ours"), key=order.index)
     main = lambda r: r["backend"] != "ours" or (r["threads"] == n and r["isa"] == best)
-    sweep = first_group(rows, lambda r: timing(r) and main(r) and r["features"] == "lambert"
-                        and r["width"] == 1024 and r["height"] == 768
-                        and r["scene"] in ("phantom", "sphere"),
-                        lambda r: (r["scene"], r["triangles"]))
+    def triangle_sweep(features):
+        """The triangle-count rows at 1024x768 with these features, one group per count."""
+        return first_group(rows, lambda r: timing(r) and main(r) and r["features"] == features
+                           and r["width"] == 1024 and r["height"] == 768
+                           and r["scene"] in ("phantom", "sphere"),
+                           lambda r: (r["scene"], r["triangles"]))
+    sweep = triangle_sweep("lambert")
 
-    # Mtri/s against triangle count.
+    # Mtri/s against triangle count; the culled rows dotted.
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for (backend, scene), marker in [((b, s), m) for b in COLORS for s, m in (("phantom", "o"), ("sphere", "s"))]:
-        pts = sorted((r["triangles"], r["mtri_per_s"]) for r in sweep
-                     if r["backend"] == backend and r["scene"] == scene)
-        if pts:
-            ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
-                    linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
-    culled = first_group(rows, lambda r: timing(r) and main(r) and r["features"] == "lambert+cull"
-                         and r["width"] == 1024 and r["height"] == 768,
-                         lambda r: (r["scene"], r["triangles"]))
-    for (backend, scene), marker in [((b, s), m) for b in COLORS for s, m in (("phantom", "o"), ("sphere", "s"))]:
-        pts = sorted((r["triangles"], r["mtri_per_s"]) for r in culled
-                     if r["backend"] == backend and r["scene"] == scene)
-        if pts:
-            ax.plot(*zip(*pts), marker=marker, color=COLORS[backend], alpha=0.5, linestyle=":",
-                    markerfacecolor="none", label=f"{backend}, {scene}, back faces culled")
+    for rs, culled in ((sweep, False), (triangle_sweep("lambert+cull"), True)):
+        for (backend, scene), marker in [((b, s), m) for b in COLORS for s, m in (("phantom", "o"), ("sphere", "s"))]:
+            pts = sorted((r["triangles"], r["mtri_per_s"]) for r in rs
+                         if r["backend"] == backend and r["scene"] == scene)
+            if not pts:
+                continue
+            if culled:
+                ax.plot(*zip(*pts), marker=marker, color=COLORS[backend], alpha=0.5, linestyle=":",
+                        markerfacecolor="none", label=f"{backend}, {scene}, back faces culled")
+            else:
+                ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
+                        linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
     finish(fig, ax, a.out, "mtri_vs_triangles.png", "triangles", "million triangles per second",
            f"1024x768, Lambert, {n} threads (Embree: trace)")
 

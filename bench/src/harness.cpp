@@ -179,22 +179,20 @@ std::vector<Group> fullSweep() {
       b.push_back({"softpipe", 1, raster::Isa::Scalar});
     return b;
   };
-  // Triangle count: the phantom at 2^10 .. 2^22, spheres of 1280 .. 5.2M.
+  // Triangle count: the phantom at 2^10 .. 2^22, spheres of 1280 .. 5.2M (20 * 4^sub).
+  auto sphereTriangles = [](int sub) { return 20 * (uint64_t(1) << (2 * sub)); };
   for (int k = 10; k <= 22; ++k)
     s.push_back({"phantom", uint64_t(1) << k, 1024, 768, "lambert", peers(uint64_t(1) << k)});
-  for (int sub = 3; sub <= 9; ++sub) {
-    const uint64_t t = 20 * (uint64_t(1) << (2 * sub));
-    s.push_back({"sphere", t, 1024, 768, "lambert", peers(t)});
-  }
+  for (int sub = 3; sub <= 9; ++sub)
+    s.push_back(
+        {"sphere", sphereTriangles(sub), 1024, 768, "lambert", peers(sphereTriangles(sub))});
   // The same counts with back faces culled (the meshes are closed: the same picture), ours
   // and llvmpipe (GL_CULL_FACE); the ray caster has nothing to cull.
-  auto culling = [&] {
-    return std::vector<Backend>{{"ours", n, best}, {"llvmpipe", n, raster::Isa::Scalar}};
-  };
+  const std::vector<Backend> culling = {{"ours", n, best}, {"llvmpipe", n, raster::Isa::Scalar}};
   for (int k = 10; k <= 22; k += 2)
-    s.push_back({"phantom", uint64_t(1) << k, 1024, 768, "lambert+cull", culling()});
+    s.push_back({"phantom", uint64_t(1) << k, 1024, 768, "lambert+cull", culling});
   for (int sub = 3; sub <= 9; ++sub)
-    s.push_back({"sphere", 20 * (uint64_t(1) << (2 * sub)), 1024, 768, "lambert+cull", culling()});
+    s.push_back({"sphere", sphereTriangles(sub), 1024, 768, "lambert+cull", culling});
   // Resolution.
   for (auto [w, h] : {std::pair{640, 480}, {1024, 768}, {1920, 1080}, {3840, 2160}})
     s.push_back({"phantom", 124355, w, h, "lambert", peers(124355)});

@@ -61,7 +61,7 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   const VI lane = hn::Iota(di, 0);
   const VI dx = hn::And(lane, hn::Set(di, (1 << shift) - 1));
   const VI dy0 = hn::ShiftRightSame(lane, shift);
-  const VI inX = hn::VecFromMask(di, hn::Gt(hn::Set(di, x1 - x0), dx));
+  const auto inX = hn::Gt(hn::Set(di, x1 - x0), dx);
   int32_t f0[3];
   for (int e = 0; e < 3; ++e)
     f0[e] = static_cast<int32_t>(int64_t(t.A[e]) * x0 + int64_t(t.B[e]) * y0 + t.K[e]);
@@ -70,7 +70,7 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   uint64_t written = 0;
   for (int gy = 0; gy < y1 - y0; gy += rows) {
     const VI dy = hn::Add(dy0, hn::Set(di, gy));
-    auto mask = hn::And(hn::MaskFromVec(inX), hn::Gt(hn::Set(di, y1 - y0), dy));
+    auto mask = hn::And(inX, hn::Gt(hn::Set(di, y1 - y0), dy));
     for (int e = 0; e < 3; ++e) {
       const VI f = hn::Add(hn::Add(hn::Set(di, f0[e]), hn::Mul(hn::Set(di, t.A[e]), dx)),
                            hn::Mul(hn::Set(di, t.B[e]), dy));

@@ -205,7 +205,6 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     return packColor(d, c);
   }
   const Bary<D> b = interpolateBary(d, t, x, y);
-  const glm::vec4* vc = in.colors; // indexed by in.idx where used
   if (s.shading == Shading::Textured) {
     c = sampleTexture(d, t, in, b, x, y);
     c.r = hn::Mul(c.r, hn::Set(d, s.color.r));
@@ -218,7 +217,8 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.b = hn::Set(d, s.color.b * 255.0f);
     c.a = hn::Set(d, s.color.a * 255.0f);
   } else {
-    const glm::vec4 &c0 = vc[in.idx[0]], &c1 = vc[in.idx[1]], &c2 = vc[in.idx[2]];
+    const glm::vec4 &c0 = in.colors[in.idx[0]], &c1 = in.colors[in.idx[1]],
+                    &c2 = in.colors[in.idx[2]];
     c.r = hn::Mul(mix3(d, b, c0.r, c1.r, c2.r), k255);
     c.g = hn::Mul(mix3(d, b, c0.g, c1.g, c2.g), k255);
     c.b = hn::Mul(mix3(d, b, c0.b, c1.b, c2.b), k255);

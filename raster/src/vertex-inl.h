@@ -102,16 +102,10 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     const VD wy =
         hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cy), invW), one), hn::Set(dd, 0.5 * vp.height));
     const VD wz = hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cz), invW), one), hn::Set(dd, 0.5));
+    // Valid where the code is 0 (stages.h); nothing reads the other lanes.
     const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
-    // Valid where the code is 0; zeros elsewhere (no one reads them).
-    const auto inside = hn::RebindMask(di, hn::Eq(code, hn::Zero(du)));
-    const auto insideD =
-        hn::RebindMask(dd, hn::Eq(hn::PromoteTo(hn::Rebind<uint64_t, decltype(dd)>(), code),
-                                  hn::Zero(hn::Rebind<uint64_t, decltype(dd)>())));
-    hn::StoreInterleaved2(hn::IfThenElseZero(inside, snap(hn::Mul(wx, sub))),
-                          hn::IfThenElseZero(inside, snap(hn::Mul(wy, sub))), di, xy);
-    hn::StoreInterleaved2(hn::IfThenElseZero(insideD, wz), hn::IfThenElseZero(insideD, invW), dd,
-                          zw);
+    hn::StoreInterleaved2(snap(hn::Mul(wx, sub)), snap(hn::Mul(wy, sub)), di, xy);
+    hn::StoreInterleaved2(wz, invW, dd, zw);
   };
 
   float* clipOut = &out.clip[0].x;

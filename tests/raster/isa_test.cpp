@@ -85,31 +85,23 @@ TEST_CASE("tiny triangles across block and tile edges, under every depth functio
     mesh.colors.push_back({unit(rng), unit(rng), unit(rng), 1.0f});
     mesh.normals.push_back(glm::normalize(glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, 1.0f)));
   }
-  struct Case {
-    DepthFunc func;
-    bool test, depthWrite, colorWrite;
-    Shading shading;
-  };
-  const Case cases[] = {{DepthFunc::Less, true, true, true, Shading::Lambert},
-                        {DepthFunc::LessEqual, true, true, true, Shading::Gouraud},
-                        {DepthFunc::Less, true, false, true, Shading::Lambert},
-                        {DepthFunc::Always, true, true, true, Shading::Flat},
-                        {DepthFunc::NotEqual, true, false, true, Shading::Gouraud},
-                        {DepthFunc::Less, false, true, true, Shading::Lambert},
-                        {DepthFunc::Less, true, true, false, Shading::Lambert}};
-  for (const Case& c : cases) {
-    DrawState s;
-    s.depthFunc = c.func;
-    s.depthTest = c.test;
-    s.depthWrite = c.depthWrite;
-    s.colorWrite = c.colorWrite;
-    s.shading = c.shading;
+  // Seven depth-function and write-mask cases (DrawState's defaults: Less, test and both
+  // writes on).
+  const DrawState cases[] = {
+      {.shading = Shading::Lambert},
+      {.depthFunc = DepthFunc::LessEqual, .shading = Shading::Gouraud},
+      {.depthWrite = false, .shading = Shading::Lambert},
+      {.depthFunc = DepthFunc::Always, .shading = Shading::Flat},
+      {.depthFunc = DepthFunc::NotEqual, .depthWrite = false, .shading = Shading::Gouraud},
+      {.depthTest = false, .shading = Shading::Lambert},
+      {.colorWrite = false, .shading = Shading::Lambert}};
+  for (const DrawState& s : cases) {
     const Render ref =
         render(W, H, {mesh.draw(m, s)}, {.isa = Isa::Scalar, .threads = 1, .tileSize = 16});
     REQUIRE(ref.stats.pixelsShaded > 1000);
     for (Isa isa : supportedIsas())
       for (int tile : {8, 16, 64}) {
-        INFO(toString(isa) << ", tile " << tile << ", depth function " << int(c.func));
+        INFO(toString(isa) << ", tile " << tile << ", depth function " << int(s.depthFunc));
         const Render r =
             render(W, H, {mesh.draw(m, s)}, {.isa = isa, .threads = 2, .tileSize = tile});
         requireIdentical(ref.fb, r.fb);

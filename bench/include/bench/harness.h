@@ -54,7 +54,7 @@ struct Row {
 
 struct Options {
   int frames = 7, warmup = 2;
-  int pauseMs = 20; // before every frame, untimed
+  int pauseMs = 20; // before each configuration's lead-in and timed frame, untimed
   // Untimed frames drawn right before each timed one, back to back with it: the timed
   // frame is then one of continuous rendering, its backend's threads awake (0: every
   // timed frame starts after the pause, its threads asleep).
