@@ -10,6 +10,7 @@ add_library(projection
   src/keystone.cpp
   src/landing.cpp
   src/site.cpp
+  src/input.cpp
   src/toml_fields.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)
 target_include_directories(projection PUBLIC include)

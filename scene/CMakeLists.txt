@@ -1,4 +1,4 @@
-# scene: meshes (OpenMesh), images (OpenImageIO), and (to come) the layered phantom,
+# scene: meshes (strict readers of our own; OpenMesh for mesh processing), images (OpenImageIO), and (to come) the layered phantom,
 # peeling, turntable, level of detail, texture re-projection and interaction.
 find_package(OpenMesh REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake package config for it refers to files
@@ -9,6 +9,8 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 add_library(scene
   src/mesh.cpp
   src/mesh_text.cpp
+  src/mesh_ply.cpp
+  src/mesh_stl.cpp
   src/phantom.cpp
   src/scene_file.cpp
   src/instance.cpp

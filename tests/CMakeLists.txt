@@ -8,6 +8,7 @@ add_executable(rtb_tests
   projection/viewing_test.cpp
   projection/kooima_test.cpp
   projection/projector_test.cpp
+  projection/input_test.cpp
   projection/keystone_test.cpp
   projection/site_test.cpp
   projection/landing_test.cpp

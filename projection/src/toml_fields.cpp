@@ -1,12 +1,9 @@
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include <projection/errors.h>
+#include <projection/input.h>
 #include <projection/toml_fields.h>
 
 namespace projection {
@@ -38,14 +35,7 @@ int lineOfNode(const toml::node& n) {
 }
 
 std::string readTextFile(const std::string& path, std::string_view what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path, 0, "", fmt::format("cannot open {} ({})", what, std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw InputError(path, 0, "", fmt::format("cannot read {}", what));
-  return text.str();
+  return readInputFile(path, what, kMaxTextFileBytes);
 }
 
 toml::table parseToml(std::string_view text, const std::string& file) {

@@ -1,127 +1,40 @@
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include <projection/errors.h>
-#include <projection/toml_fields.h>
+#include <projection/input.h>
 #include <scene/mesh.h>
 
 namespace scene {
 namespace {
 
-using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
   throw projection::InputError(path, 0, "", why);
-}
-
-// OpenMesh reports problems on its own streams; the testbed reports them as one line.
-struct QuietOpenMesh {
-  QuietOpenMesh() {
-    omerr().disable();
-    omlog().disable();
-    omout().disable();
-  }
-};
-
-// The vertex and face counts a PLY header declares.
-std::pair<size_t, size_t> plyCounts(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  size_t vertices = 0, faces = 0;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string w, kind;
-    size_t n = 0;
-    words >> w;
-    if (w == "element" && (words >> kind >> n)) {
-      if (kind == "vertex")
-        vertices = n;
-      else if (kind == "face")
-        faces = n;
-    }
-    if (w == "end_header")
-      break;
-  }
-  return {vertices, faces};
-}
-
-// What OpenMesh does not check: a binary STL's size must match its triangle count, an
-// ASCII STL must end with "endsolid".
-void checkPlyOrStl(const std::string& path, const std::string& ext) {
-  if (ext != ".stl")
-    return;
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() >= 84) {
-    uint32_t n = 0;
-    std::memcpy(&n, bytes.data() + 80, 4);
-    if (bytes.size() == 84 + 50 * static_cast<uint64_t>(n))
-      return; // a complete binary STL
-  }
-  if (bytes.rfind("solid", 0) == 0) {
-    if (bytes.find("endsolid") == std::string::npos)
-      fail(path, "truncated ASCII STL (no endsolid)");
-    return;
-  }
-  fail(path, "truncated or malformed binary STL (its size does not match its triangle count)");
 }
 
 } // namespace
 
 Mesh loadMesh(const std::string& path) {
-  static QuietOpenMesh quiet;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    fail(path, "cannot open mesh file (no such file)");
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl")
-    fail(path, "unknown mesh format \"" + ext + "\" (expected .obj, .off, .ply or .stl)");
-  Mesh m;
-  if (ext == ".off" || ext == ".obj") {
-    const std::string text = projection::readTextFile(path, "mesh file");
-    m = ext == ".off" ? parseOff(text, path) : parseObj(text, path);
-  } else {
-    checkPlyOrStl(path, ext);
-    OMesh om;
-    OpenMesh::IO::Options opt;
-    if (!OpenMesh::IO::read_mesh(om, path, opt))
-      fail(path, "cannot read mesh (malformed or truncated " + ext.substr(1) + " file)");
-    if (om.n_faces() == 0)
-      fail(path,
-           "mesh has no faces (or none that could be read: truncated, or indices out of range)");
-    if (ext == ".ply") {
-      const auto [vertices, faces] = plyCounts(path);
-      // A polygon becomes one or more triangles: fewer triangles than faces declared means
-      // faces were dropped (truncated file, indices out of range).
-      if (om.n_vertices() != vertices || om.n_faces() < faces)
-        fail(path, fmt::format("{} vertices and {} faces declared, {} and {} read (truncated, or "
-                               "indices out of range)",
-                               vertices, faces, om.n_vertices(), om.n_faces()));
-    }
-    m.positions.reserve(om.n_vertices());
-    for (const auto& v : om.vertices()) {
-      const auto p = om.point(v);
-      for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxCoordinate)
-          fail(path, "vertex " + std::to_string(v.idx()) + " has a non-finite or huge coordinate");
-      m.positions.emplace_back(p[0], p[1], p[2]);
-    }
-    for (const auto& f : om.faces())
-      for (const auto& v : om.fv_range(f))
-        m.indices.push_back(static_cast<uint32_t>(v.idx()));
-  }
+    fail(path,
+         "unknown mesh format " + projection::quoted(ext) + " (expected .obj, .off, .ply or .stl)");
+  // Read once, within bounds; the parsers see only these bytes.
+  const std::string bytes =
+      projection::readInputFile(path, "mesh file", projection::kMaxMeshFileBytes);
+  Mesh m = ext == ".off"   ? parseOff(bytes, path)
+           : ext == ".obj" ? parseObj(bytes, path)
+           : ext == ".ply" ? parsePly(bytes, path)
+                           : parseStl(bytes, path);
+  if (m.indices.empty())
+    fail(path, "mesh has no faces");
   computeNormals(m);
   return m;
 }

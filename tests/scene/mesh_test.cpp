@@ -1,9 +1,14 @@
-// scene/mesh: the basic loader (OBJ, OFF, PLY, STL through OpenMesh), the generated
+// scene/mesh: the strict loaders (OBJ, OFF, PLY, STL), the generated
 // sphere and the placement rule.
+#include <algorithm>
+#include <array>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 
 #include <projection/errors.h>
 #include <projection/site.h>
@@ -142,7 +147,7 @@ TEST_CASE("robust loading: every bad mesh names the file and the line", "[scene]
       REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
     }
   }
-  // PLY and STL (read through OpenMesh, checked around it).
+  // PLY and STL.
   const std::string plyHead =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
@@ -177,5 +182,195 @@ TEST_CASE("the real meshes from libcgal-demo load and render", "[scene][mesh]") 
     REQUIRE(fs::exists(cache / name));
     const scene::Mesh m = scene::loadMesh((cache / name).string());
     REQUIRE(m.triangles() == triangles);
+  }
+}
+
+namespace {
+
+// A binary PLY of the tetrahedron, in either byte order, with the face list's length and
+// index types given.
+std::string binaryPly(bool bigEndian, const char* countType, const char* indexType) {
+  std::string s = std::string("ply\nformat ") +
+                  (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+                  "z\nelement face 4\nproperty list " +
+                  countType + " " + indexType + " vertex_indices\nend_header\n";
+  auto put = [&](const void* p, size_t n) {
+    std::string b(static_cast<const char*>(p), n);
+    if (bigEndian)
+      std::reverse(b.begin(), b.end());
+    s += b;
+  };
+  auto putInt = [&](const char* type, uint32_t v) {
+    const std::string t = type;
+    if (t == "uchar") {
+      const uint8_t x = static_cast<uint8_t>(v);
+      put(&x, 1);
+    } else if (t == "ushort") {
+      const uint16_t x = static_cast<uint16_t>(v);
+      put(&x, 2);
+    } else {
+      put(&v, 4);
+    }
+  };
+  const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (const auto& p : xyz)
+    for (float c : p)
+      put(&c, 4);
+  const uint32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& f : faces) {
+    putInt(countType, 3);
+    for (uint32_t v : f)
+      putInt(indexType, v);
+  }
+  return s;
+}
+
+std::string binaryStl(const std::vector<std::array<float, 9>>& triangles, uint32_t declared) {
+  std::string s(80, ' ');
+  s.append(reinterpret_cast<const char*>(&declared), 4);
+  for (const auto& t : triangles) {
+    const float normal[3] = {0, 0, 0};
+    s.append(reinterpret_cast<const char*>(normal), 12);
+    s.append(reinterpret_cast<const char*>(t.data()), 36);
+    s.append(2, '\0');
+  }
+  return s;
+}
+
+} // namespace
+
+TEST_CASE("PLY and STL: every valid variant reads", "[scene][mesh]") {
+  for (bool big : {false, true})
+    for (const char* count : {"uchar", "ushort", "uint", "int"})
+      for (const char* index : {"int", "uint", "ushort"}) {
+        INFO((big ? "big" : "little") << " endian, list " << count << " " << index);
+        const scene::Mesh m = scene::parsePly(binaryPly(big, count, index), "t.ply");
+        REQUIRE(m.triangles() == 4);
+        REQUIRE(m.positions.size() == 4);
+        REQUIRE(m.positions[3] == glm::vec3(0, 0, 1));
+        REQUIRE(m.indices[3 * 3 + 2] == 3u);
+      }
+  // ASCII with list ushort, CRLF line ends, comments, extra properties and elements.
+  const std::string ascii =
+      "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nelement vertex 3\r\nproperty double "
+      "x\r\nproperty double y\r\nproperty double z\r\nproperty uchar red\r\nelement face "
+      "1\r\nproperty list ushort uint vertex_index\r\nelement edge 1\r\nproperty int "
+      "vertex1\r\nproperty int vertex2\r\nend_header\r\n0 0 0 255\r\n1 0 0 0\r\n0 1 0 "
+      "9\r\n4 0 1 2 1\r\n0 1\r\n";
+  REQUIRE(scene::parsePly(ascii, "a.ply").triangles() == 2);
+  // A binary STL: corners at the same position become one vertex.
+  const scene::Mesh stl = scene::parseStl(
+      binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0, 0, 1, 0}}, 2), "t.stl");
+  REQUIRE(stl.triangles() == 2);
+  REQUIRE(stl.positions.size() == 4);
+  // A binary STL whose 80-byte header begins with "solid" is still binary.
+  std::string solidHeader = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 1);
+  solidHeader.replace(0, 5, "solid");
+  REQUIRE(scene::parseStl(solidHeader, "s.stl").triangles() == 1);
+}
+
+TEST_CASE("hostile PLY and STL files are one input error each", "[scene][mesh]") {
+  struct Case {
+    const char* what;
+    std::string bytes;
+    const char* says;
+    int line; // -1: not checked
+  };
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
+                           "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                           "vertex_indices\nend_header\n";
+  std::string nanStl = binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&nanStl[84 + 12 + 16], &nan, 4); // the second corner's y
+  const std::vector<Case> cases = {
+      // Each of these crashed, aborted or hung the reader used before.
+      {"a property before any element (43 bytes)",
+       "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property before any element", 3},
+      {"2^31 vertices",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 2147483648\n"
+       "property float x\nend_header\n",
+       "larger than the", 3},
+      {"4e9 vertices", "ply\nformat ascii 1.0\nelement vertex 4000000000\nend_header\n",
+       "larger than the", 3},
+      {"more vertices than the file holds",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\nproperty float x\n"
+       "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
+       "vertex_indices\nend_header\n",
+       "need at least 1200000001 bytes", 0},
+      {"no end_header", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n",
+       "no end_header", 0},
+      {"only the first two lines", "ply\nformat ascii 1.0\n", "no end_header", 0},
+      {"unknown entry", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n",
+       "unknown PLY header line \"elemnt\"", 3},
+      {"not PLY", "plx\n", "not a PLY file", 0},
+      {"unknown format", "ply\nformat binary 1.0\nend_header\n", "unknown PLY format", 2},
+      {"no faces",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+       "y\nproperty float z\nend_header\n0 0 0\n",
+       "no faces", 0},
+      {"no z",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+       "y\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0\n3 0 0 0\n",
+       "no property z", 3},
+      {"a float list length",
+       "ply\nformat ascii 1.0\nelement face 1\nproperty list float int "
+       "vertex_indices\nend_header\n",
+       "length type must be an integer", 4},
+      {"index out of range", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "out of range", 13},
+      {"negative index", head + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "out of range", 13},
+      {"a face of two", head + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "at least 3", 13},
+      {"NaN coordinate", head + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "not finite", 11},
+      {"not a number", head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "\"zero\" is not a number", 11},
+      {"trailing data", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n7\n", "unexpected data", 14},
+      {"truncated body", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "truncated", 0},
+      {"a list longer than the file",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
+       "y\nproperty float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n" +
+           std::string(36, '\0') + std::string("\xff\xff\xff\xff", 4) + std::string(12, '\0'),
+       "truncated", 0},
+      {"escape in a header word", "ply\nformat ascii 1.0\n\x1b[2J 1\nend_header\n", "\"\\x1b[2J\"",
+       3},
+      // STL
+      {"STL: non-numeric coordinate",
+       "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 zero 0\nvertex 0 1 "
+       "0\nendloop\nendfacet\nendsolid t\n",
+       "\"zero\" is not a number", 5},
+      {"STL: truncated ASCII", "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\n",
+       "truncated", 0},
+      {"STL: misspelt keyword", "solid t\nfacet normal 0 0 0\nouter lop\n", "expected \"loop\"", 3},
+      {"STL: no facets", "solid t\nendsolid t\n", "no faces", 0},
+      {"STL: data after endsolid", "solid t\nendsolid t\nfacet\n", "unexpected data", 3},
+      {"STL: binary, size does not match", binaryStl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 5),
+       "truncated or malformed binary STL", 0},
+      {"STL: NaN in binary", nanStl, "triangle 0, corner 2: coordinate y is not finite", 0},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const bool stl = std::string(c.what).rfind("STL", 0) == 0;
+    try {
+      const scene::Mesh m = stl ? scene::parseStl(c.bytes, "bad") : scene::parsePly(c.bytes, "bad");
+      FAIL("accepted, " << m.triangles() << " triangles");
+    } catch (const projection::InputError& e) {
+      INFO(e.what());
+      REQUIRE(e.file() == "bad");
+      REQUIRE(std::string(e.what()).find(c.says) != std::string::npos);
+      if (c.line >= 0)
+        REQUIRE(e.line() == c.line);
+      REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("mesh files: directories, FIFOs and devices are refused unread", "[scene][mesh]") {
+  Scratch s;
+  fs::create_directory(s.dir / "dir.ply");
+  REQUIRE(::mkfifo((s.dir / "fifo.stl").c_str(), 0600) == 0);
+  fs::create_symlink("/dev/zero", s.dir / "zero.ply");
+  fs::create_symlink("/dev/urandom", s.dir / "random.off");
+  for (const char* name : {"dir.ply", "fifo.stl", "zero.ply", "random.off"}) {
+    INFO(name);
+    REQUIRE_THROWS_WITH(scene::loadMesh((s.dir / name).string()),
+                        Catch::Contains("directory") || Catch::Contains("not a regular file"));
   }
 }

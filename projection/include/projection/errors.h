@@ -6,11 +6,15 @@
 //    that is at fault, in site-file spelling ("viewer.eye"), so that the site
 //    loader can turn it into an InputError pointing at the file and line.
 //  - InputError: bad input from a file. what() is one line:
-//      "<file>:<line>: <field>: <reason>"   (":<line>" left out when unknown).
+//      "<file>:<line>: <field>: <reason>"   (":<line>" left out when unknown),
+//    with every part made printable (projection::printable: no control characters,
+//    no NUL, long parts shortened), so that hostile input cannot reach the terminal.
 #pragma once
 
 #include <stdexcept>
 #include <string>
+
+#include <projection/input.h>
 
 namespace projection {
 
@@ -38,13 +42,13 @@ public:
 private:
   static std::string format(const std::string& file, int line, const std::string& field,
                             const std::string& reason) {
-    std::string s = file;
+    std::string s = printable(file, 256);
     if (line > 0)
       s.append(":").append(std::to_string(line));
     s.append(": ");
     if (!field.empty())
-      s.append(field).append(": ");
-    return s.append(reason);
+      s.append(printable(field, 128)).append(": ");
+    return s.append(printable(reason, 640));
   }
   std::string file_;
   int line_;

@@ -22,7 +22,8 @@ using FieldLines = std::map<std::string, int, std::less<>>;
 
 int lineOfNode(const toml::node& n);
 
-// Reads a whole file; InputError naming it when it cannot.
+// Reads a whole text file (readInputFile, at most kMaxTextFileBytes); InputError naming it
+// when it cannot.
 std::string readTextFile(const std::string& path, std::string_view what);
 // Parses TOML; InputError with the line for malformed TOML.
 toml::table parseToml(std::string_view text, const std::string& file);

@@ -1,4 +1,4 @@
-// Triangle meshes: loading (OBJ, OFF, PLY, STL through OpenMesh), a generated sphere,
+// Triangle meshes: loading (OBJ, OFF, PLY, STL by strict readers of our own), a generated sphere,
 // and the rule that places a mesh on the projection window.
 #pragma once
 
@@ -23,20 +23,27 @@ struct Mesh {
 // Largest absolute coordinate accepted in a mesh file.
 inline constexpr float kMaxCoordinate = 1e6f;
 
-// Reads a mesh. OFF and OBJ are read by the testbed's strict readers below; PLY and STL
-// through OpenMesh. Faces with more than three vertices are triangulated as fans.
-// Vertex normals are computed (area-weighted face normals); normals in the file are
-// not used. Throws projection::InputError naming the file (and, where it can, the line)
-// for a file that cannot be read, an unknown format, a truncated file, an index out of
-// range or negative, a face of fewer than 3 vertices, non-finite or huge coordinates,
-// or no faces; no partial mesh.
+// Reads a mesh (OBJ, OFF, PLY or STL, by the file's extension) with the testbed's strict
+// readers below: the file is read once into memory within projection::kMaxMeshFileBytes
+// (a regular file only) and parsed there. Faces with more than three vertices are
+// triangulated as fans. Vertex normals are computed (area-weighted face normals);
+// normals in the file are not used. Throws projection::InputError naming the file (and,
+// where it can, the line) for a file that cannot be read, an unknown format, a truncated
+// file, an index out of range or negative, a face of fewer than 3 vertices, non-finite or
+// huge coordinates, or no faces; no partial mesh.
 Mesh loadMesh(const std::string& path);
 
-// The strict readers, on text in memory (`name` is used in errors). Plain OFF only
+// The strict readers, on bytes in memory (`name` is used in errors). Plain OFF only
 // (not COFF, NOFF, ...); OBJ: v and f (v, v/t, v/t/n, v//n; negative, relative indices
-// are refused), other statements that carry no geometry are ignored. No normals.
+// are refused), other statements that carry no geometry are ignored. PLY: ascii and both
+// binary formats, the header checked against the file's size before the body is read
+// (mesh_ply.cpp); the vertex element's x, y, z and the face element's vertex_indices
+// list (any integer types) are used. STL: binary or ASCII, corners at the same position
+// joined into one vertex. No normals.
 Mesh parseOff(std::string_view text, const std::string& name);
 Mesh parseObj(std::string_view text, const std::string& name);
+Mesh parsePly(std::string_view bytes, const std::string& name);
+Mesh parseStl(std::string_view bytes, const std::string& name);
 
 // Area-weighted vertex normals from the triangles (unit length; +z where undefined).
 void computeNormals(Mesh& mesh);
