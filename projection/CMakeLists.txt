@@ -11,9 +11,10 @@ add_library(projection
   src/landing.cpp
   src/site.cpp
   src/input.cpp
+  src/matrix_file.cpp
   src/toml_fields.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)
 target_include_directories(projection PUBLIC include)
 target_link_libraries(projection
   PUBLIC glm::glm tomlplusplus::tomlplusplus
-  PRIVATE rtb_options fmt::fmt)
+  PRIVATE rtb_options fmt::fmt nlohmann_json::nlohmann_json)

@@ -26,6 +26,7 @@ add_executable(rtb_tests
   tools/crosscheck_cli_test.cpp
   tools/keystone_cli_test.cpp
   tools/explain_test.cpp
+  tools/hostile_test.cpp
   tools/render_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options

@@ -126,7 +126,7 @@ std::string printable(std::string_view text, size_t maxChars) {
   return out;
 }
 
-std::string quoted(std::string_view text, size_t maxChars) {
+std::string quote(std::string_view text, size_t maxChars) {
   std::string out = "\"";
   out.append(printable(text, maxChars)).push_back('"');
   return out;

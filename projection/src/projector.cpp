@@ -26,8 +26,10 @@ ProjectorModel::ProjectorModel(const Projector& p) : p_(p) {
     throw SetupError("projector.look_at", "must be finite");
   if (!finite(p.upHint))
     throw SetupError("projector.up_hint", "must be finite");
-  if (!std::isfinite(p.throwRatio) || !(p.throwRatio > 0.0))
-    throw SetupError("projector.throw_ratio", fmt::format("must be > 0 (got {})", p.throwRatio));
+  if (!(p.throwRatio >= kMinThrowRatio && p.throwRatio <= kMaxThrowRatio))
+    throw SetupError("projector.throw_ratio",
+                     fmt::format("must be within [{:g}, {:g}] (got {:g})", kMinThrowRatio,
+                                 kMaxThrowRatio, p.throwRatio));
   if (!std::isfinite(p.lensShift.x) || !std::isfinite(p.lensShift.y))
     throw SetupError("projector.lens_shift", "must be finite");
   if (p.resolution.x < 1 || p.resolution.y < 1 || p.resolution.x > kMaxResolution ||

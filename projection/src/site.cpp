@@ -88,12 +88,31 @@ Site defaultSite() {
   return parseSite(defaultSiteText(), std::string(kDefaultSiteName));
 }
 
+double litFraction(const Viewing& v, const ProjectorModel& p) {
+  int lit = 0;
+  for (int j = 0; j < kLitGrid; ++j)
+    for (int i = 0; i < kLitGrid; ++i) {
+      const dvec2 q(-1.0 + (2.0 * i + 1.0) / kLitGrid, -1.0 + (2.0 * j + 1.0) / kLitGrid);
+      lit += p.ndcLighting(v.windowPoint(q)).has_value();
+    }
+  return lit / double(kLitGrid * kLitGrid);
+}
+
 SiteProjection projectSite(const Site& site) {
   SiteProjection sp{site, {}, std::nullopt, {}, dmat4(1.0)};
   try {
     sp.viewing = computeViewing(site.viewing);
-    if (site.projector)
+    if (site.projector) {
       sp.projector.emplace(*site.projector);
+      const double lit = litFraction(sp.viewing, *sp.projector);
+      if (lit < kMinLitFraction)
+        throw SetupError(
+            "projector.look_at",
+            fmt::format("the projector cannot light the table: its image covers {:.2g} "
+                        "% of the window (at least {:g} % needed); aim it at the "
+                        "window or use a shorter throw",
+                        100.0 * lit, 100.0 * kMinLitFraction));
+    }
     sp.keystone = computeKeystone(site.keystone, site.zRow, sp.viewing,
                                   sp.projector ? &*sp.projector : nullptr);
   } catch (const SetupError& e) {

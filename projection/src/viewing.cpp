@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -45,6 +47,16 @@ Viewing computeViewing(const ViewingInput& in) {
     throw SetupError("window.width", fmt::format("must be > 0 (got {})", w.width));
   if (w.height <= 0.0)
     throw SetupError("window.height", fmt::format("must be > 0 (got {})", w.height));
+  for (const auto& [field, side] :
+       {std::pair{"window.width", w.width}, {"window.height", w.height}})
+    if (side < kMinWindowSide)
+      throw SetupError(field,
+                       fmt::format("must be at least {:g} m (got {:g})", kMinWindowSide, side));
+  if (std::max(w.width, w.height) > kMaxWindowAspect * std::min(w.width, w.height))
+    throw SetupError(w.width < w.height ? "window.width" : "window.height",
+                     fmt::format("the window's sides must be within a factor of {:g} of each other "
+                                 "(width {:g} m, height {:g} m)",
+                                 kMaxWindowAspect, w.width, w.height));
   if (glm::length(w.normal) == 0.0)
     throw SetupError("window.normal", "must not be the zero vector");
   if (glm::length(w.up) == 0.0)
@@ -74,6 +86,12 @@ Viewing computeViewing(const ViewingInput& in) {
   if (!(in.farDistance > 0.0))
     throw SetupError("frustum.far", fmt::format("must be > 0 (got {})", in.farDistance));
 
+  if (std::min(w.width, w.height) < kMinWindowAngle * v.d)
+    throw SetupError(w.width < w.height ? "window.width" : "window.height",
+                     fmt::format("the window is too small for the eye's distance: each side must "
+                                 "be at least {:g} d = {:.3g} m (width {:g} m, height {:g} m)",
+                                 kMinWindowAngle, kMinWindowAngle * v.d, w.width, w.height));
+
   v.P = v.VP - v.d * v.n; // P = VP - d n
   const dvec3 halfH = 0.5 * v.width * v.h;
   const dvec3 halfU = 0.5 * v.height * v.u;
@@ -98,6 +116,17 @@ Viewing computeViewing(const ViewingInput& in) {
   } else {
     v.near = v.d; // the paper: the near plane is the window plane
   }
+  const char* depthField = v.explicitNear ? "frustum.near" : "frustum.far";
+  if ((v.far - v.near) < kMinDepthRange * v.far)
+    throw SetupError(depthField,
+                     fmt::format("the depth range is degenerate: (far - near) / far = {:.3g} must "
+                                 "be at least {:g} (near {:.6g} m, far {:.6g} m)",
+                                 (v.far - v.near) / v.far, kMinDepthRange, v.near, v.far));
+  if (v.far > kMaxFarOverNear * v.near)
+    throw SetupError(v.explicitNear ? "frustum.near" : "viewer.eye",
+                     fmt::format("far / near = {:.3g} must be at most {:g} (near {:.6g} m, far "
+                                 "{:.6g} m)",
+                                 v.far / v.near, kMaxFarOverNear, v.near, v.far));
   // glFrustum takes the borders at the near distance: the same pyramid, scaled.
   const double s = v.near / v.d;
   v.nearLeft = v.left * s;
@@ -110,6 +139,10 @@ Viewing computeViewing(const ViewingInput& in) {
   v.viewFromWorld = mat4FromRows(dvec4(v.h, -glm::dot(v.h, v.VP)), dvec4(v.u, -glm::dot(v.u, v.VP)),
                                  dvec4(v.n, -glm::dot(v.n, v.VP)), dvec4(0.0, 0.0, 0.0, 1.0));
   v.clipFromView = frustumMatrix(v.nearLeft, v.nearRight, v.nearBottom, v.nearTop, v.near, v.far);
+  for (int c = 0; c < 4; ++c) // cannot fail within the bounds above; a last guard
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(v.clipFromView[c][r]) || !std::isfinite(v.viewFromWorld[c][r]))
+        throw SetupError(depthField, "the frustum matrix is not finite");
   return v;
 }
 

@@ -84,8 +84,8 @@ Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
   if (!isaSupported(options.isa))
     throw std::invalid_argument("this CPU does not support ISA " +
                                 std::string(toString(options.isa)));
-  if (options.threads < 0)
-    throw std::invalid_argument("threads must be >= 0");
+  if (options.threads < 0 || options.threads > kMaxThreads)
+    throw std::invalid_argument("threads must be within [0, " + std::to_string(kMaxThreads) + "]");
   if (options.tileSize < kBlockSize || options.tileSize > 256 || options.tileSize % kBlockSize != 0)
     throw std::invalid_argument("tile size must be a multiple of 8 in [8, 256]");
   if (options_.threads == 0)

@@ -1,4 +1,5 @@
 #include <limits>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -27,6 +28,18 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
   bool needPhantom = false;
   for (const SceneMesh& m : scene.meshes)
     needPhantom = needPhantom || m.phantom.has_value();
+  // The phantom's share of the bound, before it is built (the exact count is checked below).
+  uint64_t phantomDrawn = 0;
+  for (size_t i = 0; i < scene.meshes.size(); ++i)
+    if (const auto o = scene.meshes[i].phantom) {
+      phantomDrawn += scene.phantomTriangles *
+                      phantomObjects()[static_cast<size_t>(*o)].paperTriangles / kPaperTriangles;
+      if (phantomDrawn > kMaxSceneTriangles)
+        fail(i, "phantom",
+             fmt::format("the scene draws more than {} triangles in all (about {} of the phantom "
+                         "of {} triangles with this mesh)",
+                         kMaxSceneTriangles, phantomDrawn, scene.phantomTriangles));
+    }
   if (needPhantom)
     inst.phantom = std::make_unique<Phantom>(makePhantom(scene.phantomTriangles));
   const glm::dmat4 turn = turntable(w, scene.turntableDeg);
@@ -36,6 +49,8 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
     if (m.phantom)
       pose.peel[static_cast<size_t>(*m.phantom)] = m.peel;
 
+  std::map<std::string, const Mesh*> loaded; // a file named twice is read once
+  uint64_t drawn = 0;
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     const SceneMesh& sm = scene.meshes[i];
     DrawItem item;
@@ -64,8 +79,13 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
         item.uvs = &inst.phantom->linenUvs;
     } else {
       item.name = sm.file;
-      inst.files.push_back(std::make_unique<Mesh>(loadMesh(scene.resolve(sm.file))));
-      item.mesh = inst.files.back().get();
+      const std::string path = scene.resolve(sm.file);
+      auto file = loaded.find(path);
+      if (file == loaded.end()) {
+        inst.files.push_back(std::make_unique<Mesh>(loadMesh(path)));
+        file = loaded.emplace(path, inst.files.back().get()).first;
+      }
+      item.mesh = file->second;
       item.worldFromObject = shift * turn * placeOnWindow(*item.mesh, w) * scale;
       if (sm.peel > 0.0) { // the transversal plane on the mesh's own y extent
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -75,6 +95,15 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
         }
         item.planes.push_back(glm::dvec4(0.0, 1.0, 0.0, -(lo + sm.peel * (hi - lo))) * scale);
       }
+    }
+    drawn += item.mesh->triangles();
+    if (drawn > kMaxSceneTriangles) {
+      const std::string why =
+          fmt::format("the scene draws more than {} triangles in all ({} with this mesh)",
+                      kMaxSceneTriangles, drawn);
+      if (!scene.file.empty() && scene.file.front() == '<') // a mesh from the command line
+        throw projection::InputError(sm.file, 0, "", why);
+      fail(i, sm.phantom ? "phantom" : "file", why);
     }
     if (!sm.material.empty())
       material = materialNamed(sm.material).value();

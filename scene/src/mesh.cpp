@@ -25,7 +25,7 @@ Mesh loadMesh(const std::string& path) {
                  [](unsigned char c) { return std::tolower(c); });
   if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl")
     fail(path,
-         "unknown mesh format " + projection::quoted(ext) + " (expected .obj, .off, .ply or .stl)");
+         "unknown mesh format " + projection::quote(ext) + " (expected .obj, .off, .ply or .stl)");
   // Read once, within bounds; the parsers see only these bytes.
   const std::string bytes =
       projection::readInputFile(path, "mesh file", projection::kMaxMeshFileBytes);

@@ -25,7 +25,7 @@ namespace scene {
 namespace {
 
 using projection::InputError;
-using projection::quoted;
+using projection::quote;
 
 constexpr size_t kMaxHeaderBytes = 64 * 1024;
 constexpr size_t kMaxElements = 64;
@@ -157,7 +157,7 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
       else if (w[1] == "binary_big_endian")
         h.format = Format::BigEndian;
       else
-        lines.fail("unknown PLY format " + quoted(w[1]));
+        lines.fail("unknown PLY format " + quote(w[1]));
       haveFormat = true;
     } else if (w[0] == "element") {
       if (!haveFormat)
@@ -169,13 +169,13 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
       e.line = lines.number();
       const auto [end, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
       if (ec != std::errc() || end != w[2].data() + w[2].size())
-        lines.fail("element count " + quoted(w[2]) + " is not a non-negative integer");
+        lines.fail("element count " + quote(w[2]) + " is not a non-negative integer");
       if (e.count > kMaxCount)
         lines.fail(
             fmt::format("element count {} is larger than the {} accepted", e.count, kMaxCount));
       for (const Element& other : h.elements)
         if (other.name == e.name)
-          lines.fail("a second element " + quoted(e.name));
+          lines.fail("a second element " + quote(e.name));
       if (h.elements.size() == kMaxElements)
         lines.fail(fmt::format("more than {} elements", kMaxElements));
       h.elements.push_back(std::move(e));
@@ -185,22 +185,22 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
       Element& e = h.elements.back();
       if (e.properties.size() == kMaxProperties)
         lines.fail(
-            fmt::format("more than {} properties in element {}", kMaxProperties, quoted(e.name)));
+            fmt::format("more than {} properties in element {}", kMaxProperties, quote(e.name)));
       Property p;
       if (w.size() == 5 && w[1] == "list") {
         const auto count = parseType(w[2]);
         const auto item = parseType(w[3]);
         if (!count || !item)
-          lines.fail("unknown property type " + quoted(!count ? w[2] : w[3]));
+          lines.fail("unknown property type " + quote(!count ? w[2] : w[3]));
         if (!isInteger(*count))
-          lines.fail("a list's length type must be an integer type (got " + quoted(w[2]) + ")");
+          lines.fail("a list's length type must be an integer type (got " + quote(w[2]) + ")");
         p.listCount = count;
         p.type = *item;
         p.name = std::string(w[4]);
       } else if (w.size() == 3) {
         const auto t = parseType(w[1]);
         if (!t)
-          lines.fail("unknown property type " + quoted(w[1]));
+          lines.fail("unknown property type " + quote(w[1]));
         p.type = *t;
         p.name = std::string(w[2]);
       } else {
@@ -208,14 +208,14 @@ Header parseHeader(std::string_view bytes, const std::string& name) {
       }
       for (const Property& other : e.properties)
         if (other.name == p.name)
-          lines.fail("a second property " + quoted(p.name) + " in element " + quoted(e.name));
+          lines.fail("a second property " + quote(p.name) + " in element " + quote(e.name));
       e.properties.push_back(std::move(p));
     } else if (w[0] == "end_header") {
       if (w.size() != 1)
         lines.fail("unexpected words after end_header");
       ended = true;
     } else {
-      lines.fail("unknown PLY header line " + quoted(w[0]));
+      lines.fail("unknown PLY header line " + quote(w[0]));
     }
   }
   if (!ended)
@@ -297,14 +297,14 @@ private:
       int64_t i = 0;
       const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), i);
       if (ec != std::errc() || p != token.data() + token.size())
-        fail(fmt::format("{}: {} is not an integer", what, quoted(token)));
+        fail(fmt::format("{}: {} is not an integer", what, quote(token)));
       v = static_cast<double>(i);
       if (!inRange(t, v))
-        fail(fmt::format("{}: {} is out of range for its type", what, quoted(token)));
+        fail(fmt::format("{}: {} is out of range for its type", what, quote(token)));
     } else {
       const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
       if (ec != std::errc() || p != token.data() + token.size())
-        fail(fmt::format("{}: {} is not a number", what, quoted(token)));
+        fail(fmt::format("{}: {} is not a number", what, quote(token)));
     }
     return v;
   }

@@ -21,7 +21,7 @@ namespace scene {
 namespace {
 
 using projection::InputError;
-using projection::quoted;
+using projection::quote;
 
 // Joins corners at bit-identical positions (+0 and -0 apart, as the bits differ).
 class Welder {
@@ -109,16 +109,16 @@ public:
   void expect(std::string_view word) {
     const std::string_view w = next(std::string(word).c_str());
     if (w != word)
-      fail(fmt::format("expected \"{}\", found {}", word, quoted(w)));
+      fail(fmt::format("expected \"{}\", found {}", word, quote(w)));
   }
   float number(const char* what) {
     const std::string_view w = next(what);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
     if (ec != std::errc() || end != w.data() + w.size())
-      fail(fmt::format("{}: {} is not a number", what, quoted(w)));
+      fail(fmt::format("{}: {} is not a number", what, quote(w)));
     if (!std::isfinite(v) || std::abs(v) > kMaxCoordinate)
-      fail(fmt::format("{}: {} is not finite or larger than 1e6", what, quoted(w)));
+      fail(fmt::format("{}: {} is not finite or larger than 1e6", what, quote(w)));
     return static_cast<float>(v);
   }
   // The rest of the current line (a solid's name).
@@ -155,7 +155,7 @@ Mesh parseAscii(std::string_view text, const std::string& name) {
     if (word == "endsolid")
       break;
     if (word != "facet")
-      w.fail(fmt::format("expected \"facet\" or \"endsolid\", found {}", quoted(word)));
+      w.fail(fmt::format("expected \"facet\" or \"endsolid\", found {}", quote(word)));
     w.expect("normal");
     for (int k = 0; k < 3; ++k)
       w.number("facet normal");

@@ -81,7 +81,8 @@ Scene parseScene(std::string_view text, const std::string& file) {
   s.turntableDeg = top.numberIn("turntable_deg", -3600.0, 3600.0, 0.0);
   s.lateral = top.numberIn("lateral", 0.0, 1.0, 0.0);
   s.phantomTriangles = static_cast<uint64_t>(
-      top.optionalInteger("phantom_triangles", 64, int64_t(1) << 26).value_or(kPaperTriangles));
+      top.optionalInteger("phantom_triangles", kMinPhantomTriangles, kMaxPhantomTriangles)
+          .value_or(kPaperTriangles));
   if (const toml::table* pt = top.table("popup", false)) {
     TomlFields popup(file, s.lines, *pt, "popup");
     popup.allowOnly({"object", "t"});
@@ -97,6 +98,9 @@ Scene parseScene(std::string_view text, const std::string& file) {
   const toml::array* list = meshes->as_array();
   if (list == nullptr || list->empty() || !list->is_array_of_tables())
     top.fail(*meshes, "mesh", "must be one or more [[mesh]] tables");
+  if (list->size() > kMaxSceneMeshes)
+    top.fail(*meshes, "mesh",
+             fmt::format("at most {} [[mesh]] tables (got {})", kMaxSceneMeshes, list->size()));
   for (size_t i = 0; i < list->size(); ++i) {
     const toml::table& t = *list->get(i)->as_table();
     TomlFields m(file, s.lines, t, fmt::format("mesh[{}]", i));

@@ -70,7 +70,7 @@ TEST_CASE("messages: input is escaped and shortened", "[projection][input]") {
   REQUIRE(printable("\xc3") == "\\xc3");          // a cut sequence
   REQUIRE(printable("\xc0\xaf") == "\\xc0\\xaf"); // overlong
   REQUIRE(printable(std::string(100000, 'v'), 10) == "vvvvvvvvvv... (99990 more bytes)");
-  REQUIRE(projection::quoted("x\ny") == "\"x\\ny\"");
+  REQUIRE(projection::quote("x\ny") == "\"x\\ny\"");
   // InputError applies it to every part, so that what() is one printable line that a
   // NUL does not cut short.
   const projection::InputError e(std::string("f\0.toml", 7), 3, "a\nb",

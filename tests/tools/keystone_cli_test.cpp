@@ -135,13 +135,20 @@ TEST_CASE("rtb keystone: bad input is one line naming the file and field, exit 2
     return "--matrix \"" + s.write(name, text) + "\"";
   };
   check("--matrix \"" + (s.dir / "missing.json").string() + "\"",
-        "missing.json: cannot open the matrix file");
+        "missing.json: cannot open matrix file (No such file");
   const struct {
     const char* file;
     const char* text;
     const char* expect;
   } badFiles[] = {
-      {"text.json", "not json", "text.json: not valid JSON"},
+      {"text.json", "not json", "text.json:1: not valid JSON (byte 1, near \"no\")"},
+      // Numbers too large for a double once aborted with an uncaught exception.
+      {"overflow.json", "{\"matrix\": [[1e400,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}",
+       "overflow.json:1: the number \"1e400\" is too large for a double (byte 14)"},
+      {"overflow5.json", "{\n\"matrix\": [\n[1,0,0,0],\n[0,1,0,0],\n[0,0,1,-1e999],\n[0,0,0,1]]}",
+       "overflow5.json:5: the number \"-1e999\" is too large"},
+      {"large.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1e7]]}",
+       "large.json: matrix[3][3]: must be at most 1e+06 in absolute value"},
       {"key.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], \"m\": 1}",
        "key.json: m: unknown key"},
       {"rows.json", "{\"matrix\": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}",

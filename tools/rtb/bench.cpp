@@ -24,7 +24,7 @@ std::string runBench(const BenchRequest& req) {
   o.progress = req.progress;
   if (const char* p = std::getenv("RTB_BENCH_PAUSE_MS"))
     o.pauseMs = std::atoi(p);
-  makeOutputDirectory(req.outDir);
+  checkOutputDirectory(req.outDir); // before the sweep, not after it
   const nlohmann::ordered_json machine = bench::machine();
   const std::vector<bench::Row> rows = bench::run(groups, o);
 

@@ -5,6 +5,7 @@
 #include <rtb/outputs.h>
 #include <rtb/render.h>
 
+#include <projection/errors.h>
 #include <reference/embree.h>
 #include <scene/image_io.h>
 
@@ -70,7 +71,7 @@ std::string percent(size_t part, size_t whole) {
 CrosscheckResult crosscheck(const scene::FrameSpec& frame, const CrosscheckRequest& req) {
   CrosscheckResult r;
   r.coverage = reference::classify(frame);
-  r.ours = reference::renderOurs(frame, {.isa = req.isa, .threads = req.threads});
+  r.ours = reference::renderOurs(frame, {.isa = req.frame.isa, .threads = req.frame.threads});
   if (req.embree)
     r.oracles.push_back({"embree", 1, {}, reference::renderEmbree(frame)});
   if (req.gl)
@@ -123,10 +124,8 @@ CrosscheckResult crosscheck(const scene::FrameSpec& frame, const CrosscheckReque
 }
 
 CrosscheckResult runCrosscheck(const CrosscheckRequest& req) {
-  const scene::FrameSpec frame =
-      describeInputs(req.site, req.mesh, req.scene, req.phantomTriangles, req.width, req.height);
+  const scene::FrameSpec frame = describeInputs(req.frame);
   CrosscheckResult r = crosscheck(frame, req);
-  makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);
   try {
     scene::writeRgba8(out.temp("ours.png"), frame.width, frame.height, r.ours.rgbaTopDown());
@@ -138,7 +137,9 @@ CrosscheckResult runCrosscheck(const CrosscheckRequest& req) {
     }
     std::ofstream(out.temp("crosscheck.json")) << r.report.dump(2) << "\n";
     out.commit();
-  } catch (const std::exception& e) {
+  } catch (const projection::InputError&) {
+    throw;
+  } catch (const std::exception& e) { // an image library's error: the directory is at fault
     throw projection::InputError(req.outDir, 0, "", e.what());
   }
   r.summary += fmt::format("rtb crosscheck: {} (wrote {}/crosscheck.json, ours.png, diff_*.png)",

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <rtb/render.h>
 
 #include <raster/isa.h>
 #include <reference/compare.h>
@@ -15,14 +16,10 @@
 namespace rtb {
 
 struct CrosscheckRequest {
-  std::string site, mesh, scene; // as for rtb render
+  FrameRequest frame; // as for rtb render; isa and threads are our rasteriser's
   std::string outDir = "out/crosscheck";
-  int width = 0, height = 0;
-  uint64_t phantomTriangles = 0;
   bool embree = true, gl = true;
   reference::GlDriver glDriver = reference::GlDriver::Llvmpipe;
-  raster::Isa isa = raster::bestIsa();
-  int threads = 0;
 };
 
 struct OracleResult {

@@ -13,6 +13,7 @@
 #include <projection/errors.h>
 #include <projection/keystone.h>
 #include <projection/landing.h>
+#include <projection/matrix_file.h>
 #include <projection/site.h>
 #include <reference/image.h>
 #include <scene/frame.h>
@@ -27,42 +28,6 @@ using projection::dmat4;
 using projection::dvec2;
 using projection::dvec3;
 using projection::dvec4;
-
-projection::dmat4 readMatrix(const std::string& path) {
-  auto fail = [&](const std::string& field, const std::string& why) {
-    return projection::InputError(path, 0, field, why);
-  };
-  std::ifstream in(path);
-  if (!in)
-    throw fail("", "cannot open the matrix file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw fail("", fmt::format("not valid JSON (byte {})", e.byte));
-  }
-  if (!j.is_object() || !j.contains("matrix"))
-    throw fail("matrix", "missing: expected {\"matrix\": [[4 numbers], [..], [..], [..]]}, rows");
-  for (const auto& [key, value] : j.items())
-    if (key != "matrix")
-      throw fail(key, "unknown key (only \"matrix\" is read)");
-  const nlohmann::json& m = j["matrix"];
-  if (!m.is_array() || m.size() != 4)
-    throw fail("matrix", "must be 4 rows of 4 numbers");
-  dvec4 rows[4];
-  for (int r = 0; r < 4; ++r) {
-    const nlohmann::json& row = m[static_cast<size_t>(r)];
-    if (!row.is_array() || row.size() != 4)
-      throw fail(fmt::format("matrix[{}]", r), "must be a row of 4 numbers");
-    for (int c = 0; c < 4; ++c) {
-      const nlohmann::json& x = row[static_cast<size_t>(c)];
-      if (!x.is_number() || !std::isfinite(x.get<double>()))
-        throw fail(fmt::format("matrix[{}][{}]", r, c), "must be a finite number");
-      rows[r][c] = x.get<double>();
-    }
-  }
-  return projection::mat4FromRows(rows[0], rows[1], rows[2], rows[3]);
-}
 
 // Dark blue (0) -> cyan -> yellow -> red (1).
 void ramp(double t, uint8_t* px) {
@@ -234,7 +199,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
   KeystoneResult result;
   result.checked = std::string(projection::toString(sp.keystone.mode));
   if (!req.matrix.empty()) {
-    const dmat4 K = readMatrix(req.matrix);
+    const dmat4 K = projection::loadMatrixFile(req.matrix);
     try {
       projection::analyseKeystone(K, v, "matrix");
     } catch (const projection::SetupError& e) {
@@ -244,7 +209,6 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     result.checked = "matrix";
   }
 
-  makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);
   const glm::ivec2 res = p.parameters().resolution;
   // The image of the window: about the projector's width in pixels, neither side above

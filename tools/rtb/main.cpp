@@ -4,10 +4,14 @@
 // not run;
 // 2 bad input (one line on stderr naming the file, the field or line, and what is wrong;
 // nothing written to stdout or to files).
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -18,9 +22,12 @@
 #include <rtb/render.h>
 
 #include <projection/errors.h>
+#include <projection/input.h>
 #include <projection/site.h>
 #include <raster/framebuffer.h>
 #include <raster/isa.h>
+#include <raster/pipeline.h>
+#include <reference/gl.h>
 #include <scene/image_io.h>
 #include <scene/phantom.h>
 
@@ -28,35 +35,95 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int64_t kMaxShards = 1 << 20;
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-raster::Isa parseIsaOption(const std::string& name) {
-  const auto isa = raster::parseIsa(name);
-  if (!isa)
-    throw UsageError("--isa " + name + ": unknown (expected scalar, sse4, avx2, avx512 or best)");
-  if (!raster::isaSupported(*isa)) {
-    std::string have;
-    for (raster::Isa i : raster::supportedIsas())
-      have += (have.empty() ? "" : ", ") + std::string(raster::toString(i));
-    throw UsageError("--isa " + name + ": this CPU does not support it (it has: " + have + ")");
+// One line on standard error, whatever the message holds (values from the command line
+// and files are escaped and shortened).
+void report(const std::string& prefix, const std::string& message) {
+  std::cerr << prefix << projection::printable(message, 800) << "\n";
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// "A<sep>B": two decimal integers, each in [lo, hi], and nothing else. Parsed with range
+// checks (no wrapping: 4294967360x48 is out of range, not 64x48).
+std::optional<std::pair<int64_t, int64_t>> parsePair(std::string_view text, char sep, int64_t lo,
+                                                     int64_t hi) {
+  const size_t at = text.find(sep);
+  if (at == std::string_view::npos)
+    return std::nullopt;
+  int64_t v[2] = {0, 0};
+  const std::string_view part[2] = {text.substr(0, at), text.substr(at + 1)};
+  for (int k = 0; k < 2; ++k) {
+    const char* end = part[k].data() + part[k].size();
+    const auto [p, ec] = std::from_chars(part[k].data(), end, v[k]);
+    if (part[k].empty() || ec != std::errc() || p != end || v[k] < lo || v[k] > hi)
+      return std::nullopt;
   }
-  return *isa;
+  return std::pair{v[0], v[1]};
 }
 
 void parseSize(const std::string& text, int& width, int& height) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x')
-    throw UsageError("--size " + text + ": expected WIDTHxHEIGHT, such as 1024x768");
-  if (w < 1 || h < 1 || w > raster::kMaxTargetSize || h > raster::kMaxTargetSize)
-    throw UsageError(
-        fmt::format("--size {}: each side must be within [1, {}]", text, raster::kMaxTargetSize));
-  width = w;
-  height = h;
+  const auto wh = parsePair(text, 'x', 1, raster::kMaxTargetSize);
+  if (!wh)
+    throw UsageError(fmt::format("--size {}: expected WIDTHxHEIGHT, each side an integer within "
+                                 "[1, {}], such as 1024x768",
+                                 projection::quote(text), raster::kMaxTargetSize));
+  width = static_cast<int>(wh->first);
+  height = static_cast<int>(wh->second);
 }
+
+// What render and crosscheck share: the inputs of the frame, its size, our rasteriser's
+// ISA and threads. Checks what needs more than one option after parsing (finish()).
+class FrameOptions {
+public:
+  FrameOptions(CLI::App* cmd, rtb::FrameRequest& f, const std::string& siteHelp) : f_(f) {
+    CLI::Option_group* in = cmd->add_option_group("Frame", "What is drawn, and how");
+    in->add_option("--site", f.site, siteHelp);
+    CLI::Option* mesh =
+        in->add_option("--mesh", f.mesh,
+                       "Mesh file (OBJ, OFF, PLY, STL) drawn alone; default: the phantom, linen "
+                       "half peeled");
+    in->add_option("--scene", f.scene, "Scene file (TOML; see docs/scene.md)")->excludes(mesh);
+    in->add_option("--size", size_, "Image size WxH (default: the projector's, else 1024x768)");
+    in->add_option("--isa", isa_,
+                   "Our rasteriser's SIMD target: scalar, sse4, avx2, avx512 or best (default)")
+        ->check(CLI::IsMember({"scalar", "sse4", "avx2", "avx512", "best"}, CLI::ignore_case));
+    in->add_option("--threads", f.threads,
+                   fmt::format("Our rasteriser's threads, at most {} (default 0: all cores)",
+                               raster::kMaxThreads))
+        ->check(CLI::Range(0, raster::kMaxThreads));
+    in->add_option("--triangles", f.phantomTriangles,
+                   fmt::format("Generate the phantom with about this many triangles, within [{}, "
+                               "{}] (default: the scene's, 124355)",
+                               scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles))
+        ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles))
+        ->excludes(mesh);
+  }
+  void finish() {
+    f_.isa = raster::parseIsa(lower(isa_)).value(); // IsMember above let only the names by
+    if (!raster::isaSupported(f_.isa)) {
+      std::string have;
+      for (raster::Isa i : raster::supportedIsas())
+        have += (have.empty() ? "" : ", ") + std::string(raster::toString(i));
+      throw UsageError(fmt::format("--isa {}: this CPU does not support it (it has: {})",
+                                   raster::toString(f_.isa), have));
+    }
+    if (!size_.empty())
+      parseSize(size_, f_.width, f_.height);
+  }
+
+private:
+  rtb::FrameRequest& f_;
+  std::string size_, isa_ = "best";
+};
 
 projection::Site siteFrom(const std::string& path) {
   return path.empty() ? projection::defaultSite() : projection::loadSite(path);
@@ -77,46 +144,29 @@ int main(int argc, char** argv) {
   explain->add_flag("--json", asJson, "Print JSON instead of the text worksheet");
 
   rtb::RenderRequest render;
-  std::string size, isa = "best";
   CLI::App* renderCmd = app.add_subcommand("render", "Render a mesh in a site with the rasteriser");
-  renderCmd->add_option("--site", render.site,
-                        "Site file (TOML); default: the built-in sites/gustavianum.toml");
-  renderCmd->add_option("--mesh", render.mesh,
-                        "Mesh file (OBJ, OFF, PLY, STL); default: the phantom, linen half peeled");
-  renderCmd->add_option("--scene", render.scene, "Scene file (TOML; see docs/scene.md)");
+  FrameOptions renderFrame(renderCmd, render.frame,
+                           "Site file (TOML); default: the scene's, else the built-in "
+                           "sites/gustavianum.toml");
   renderCmd->add_option("--out", render.outDir, "Output directory (default: out)");
-  renderCmd->add_option("--size", size,
-                        "Image size WxH (default: the projector's resolution, else 1024x768)");
-  renderCmd->add_option("--isa", isa, "scalar, sse4, avx2, avx512 or best (default)");
-  renderCmd->add_option("--threads", render.threads, "Threads (default 0: all cores)")
-      ->check(CLI::NonNegativeNumber);
-  renderCmd
-      ->add_option("--triangles", render.phantomTriangles,
-                   "Generate the phantom with about this many triangles (default: the "
-                   "scene's, 124355)")
-      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
 
   rtb::CrosscheckRequest cross;
-  std::string crossSize, crossIsa = "best", against = "embree,gl", driver = "llvmpipe";
+  std::vector<std::string> against = {"embree", "gl"};
   bool crossJson = false;
   CLI::App* crossCmd = app.add_subcommand(
       "crosscheck", "Render with ours, Embree and OpenGL and compare them (docs/crosscheck.md)");
-  crossCmd->add_option("--site", cross.site,
-                       "Site file (TOML); default: the scene's, else the built-in default");
-  crossCmd->add_option("--mesh", cross.mesh, "Mesh file (OBJ, OFF, PLY, STL)");
-  crossCmd->add_option("--scene", cross.scene,
-                       "Scene file (TOML); default: the built-in default scene");
-  crossCmd->add_option("--against", against, "Oracles, comma separated: embree, gl (default both)");
-  crossCmd->add_option("--gl-driver", driver, "Mesa driver for gl: llvmpipe (default) or softpipe");
+  FrameOptions crossFrame(crossCmd, cross.frame,
+                          "Site file (TOML); default: the scene's, else the built-in default");
+  crossCmd->add_option("--against", against, "Oracles, comma separated: embree, gl (default both)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"embree", "gl"}));
+  std::string driver = "llvmpipe";
+  CLI::Option* driverOpt =
+      crossCmd
+          ->add_option("--gl-driver", driver,
+                       "Mesa driver for the gl oracle: llvmpipe (default) or softpipe")
+          ->check(CLI::IsMember({"llvmpipe", "softpipe"}, CLI::ignore_case));
   crossCmd->add_option("--out", cross.outDir, "Output directory (default: out/crosscheck)");
-  crossCmd->add_option("--size", crossSize, "Image size WxH (default: the projector's)");
-  crossCmd->add_option("--isa", crossIsa, "Our rasteriser's ISA (default best)");
-  crossCmd->add_option("--threads", cross.threads, "Our rasteriser's threads (default all)")
-      ->check(CLI::NonNegativeNumber);
-  crossCmd
-      ->add_option("--triangles", cross.phantomTriangles,
-                   "Generate the phantom with about this many triangles")
-      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
   crossCmd->add_flag("--json", crossJson, "Print crosscheck.json on standard output");
 
   rtb::BenchRequest benchReq;
@@ -124,9 +174,14 @@ int main(int argc, char** argv) {
   std::string shardText;
   CLI::App* benchCmd = app.add_subcommand(
       "bench", "Benchmark sweeps: ours next to llvmpipe, softpipe and Embree (docs/benchmarks.md)");
-  benchCmd->add_flag("--quick", quick, "The quick sweep (the default; under a minute)");
-  benchCmd->add_flag("--headline", headlineOnly, "Only the headline: the paper's scene");
-  benchCmd->add_flag("--full", full, "The full sweep of docs/benchmarks.md");
+  CLI::Option* quickOpt =
+      benchCmd->add_flag("--quick", quick, "The quick sweep (the default; under a minute)");
+  CLI::Option* headlineOpt =
+      benchCmd->add_flag("--headline", headlineOnly, "Only the headline: the paper's scene")
+          ->excludes(quickOpt);
+  benchCmd->add_flag("--full", full, "The full sweep of docs/benchmarks.md")
+      ->excludes(quickOpt)
+      ->excludes(headlineOpt);
   benchCmd->add_option("--out", benchReq.outDir, "Output directory (default: out/bench)");
   benchCmd->add_option("--frames", benchReq.frames, "Timed frames per configuration")
       ->check(CLI::Range(1, 1000));
@@ -140,7 +195,7 @@ int main(int argc, char** argv) {
   benchCmd
       ->add_option("--max-triangles", benchReq.maxTriangles,
                    "Cap every triangle budget (small runs)")
-      ->check(CLI::Range(uint64_t(64), uint64_t(1) << 26));
+      ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
   benchCmd->add_option("--shard", shardText, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
   benchCmd->add_flag("--no-progress", noProgress, "No progress bar");
 
@@ -170,44 +225,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "rtb: " << e.what() << " (see rtb --help)\n";
+    report("rtb: ", std::string(e.what()) + " (see rtb --help)");
     return kExitBadInput;
   }
 
   try {
     if (renderCmd->parsed()) {
-      if (!render.scene.empty() && !render.mesh.empty())
-        throw UsageError("--scene and --mesh: give one of them");
-      render.isa = parseIsaOption(isa);
-      if (!size.empty())
-        parseSize(size, render.width, render.height);
+      renderFrame.finish();
       const rtb::RenderResult r = rtb::runRender(render);
       std::cout << r.summary << "\n";
     }
     if (crossCmd->parsed()) {
-      if (!cross.scene.empty() && !cross.mesh.empty())
-        throw UsageError("--scene and --mesh: give one of them");
-      cross.isa = parseIsaOption(crossIsa);
-      if (!crossSize.empty())
-        parseSize(crossSize, cross.width, cross.height);
-      cross.embree = cross.gl = false;
-      for (size_t start = 0; start <= against.size();) {
-        const size_t end = std::min(against.find(',', start), against.size());
-        const std::string name = against.substr(start, end - start);
-        if (name == "embree")
-          cross.embree = true;
-        else if (name == "gl")
-          cross.gl = true;
-        else
-          throw UsageError("--against " + against + ": unknown oracle '" + name +
-                           "' (expected embree, gl or both)");
-        start = end + 1;
-      }
-      if (driver == "llvmpipe" || driver == "softpipe")
-        cross.glDriver =
-            driver == "llvmpipe" ? reference::GlDriver::Llvmpipe : reference::GlDriver::Softpipe;
-      else
-        throw UsageError("--gl-driver " + driver + ": expected llvmpipe or softpipe");
+      crossFrame.finish();
+      cross.embree = std::find(against.begin(), against.end(), "embree") != against.end();
+      cross.gl = std::find(against.begin(), against.end(), "gl") != against.end();
+      cross.glDriver = lower(driver) == "softpipe" ? reference::GlDriver::Softpipe
+                                                   : reference::GlDriver::Llvmpipe;
+      if (driverOpt->count() > 0 && !cross.gl)
+        throw UsageError("--gl-driver: only for the gl oracle, and --against leaves it out");
       const rtb::CrosscheckResult r = rtb::runCrosscheck(cross);
       std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
       if (!r.ok)
@@ -220,17 +255,15 @@ int main(int argc, char** argv) {
         return kExitFailed;
     }
     if (benchCmd->parsed()) {
-      if (int(quick) + int(headlineOnly) + int(full) > 1)
-        throw UsageError("--quick, --headline, --full: give one of them");
       benchReq.sweep = full ? "full" : headlineOnly ? "headline" : "quick";
       if (!shardText.empty()) {
-        int i = -1, n = 0;
-        char slash = 0, rest = 0;
-        if (std::sscanf(shardText.c_str(), "%d%c%d%c", &i, &slash, &n, &rest) != 3 ||
-            slash != '/' || n < 1 || i < 0 || i >= n)
-          throw UsageError("--shard " + shardText + ": expected i/n with 0 <= i < n, such as 0/4");
-        benchReq.shardIndex = i;
-        benchReq.shardCount = n;
+        const auto in = parsePair(shardText, '/', 0, kMaxShards);
+        if (!in || in->second < 1 || in->first >= in->second)
+          throw UsageError(
+              fmt::format("--shard {}: expected i/n with 0 <= i < n <= {}, such as 0/4",
+                          projection::quote(shardText), kMaxShards));
+        benchReq.shardIndex = static_cast<int>(in->first);
+        benchReq.shardCount = static_cast<int>(in->second);
       }
       benchReq.progress = !noProgress;
       std::cout << rtb::runBench(benchReq) << "\n";
@@ -257,14 +290,14 @@ int main(int argc, char** argv) {
       std::fwrite(out.data(), 1, out.size(), stdout);
     }
   } catch (const projection::InputError& e) {
-    std::cerr << "rtb: " << e.what() << "\n";
+    report("rtb: ", e.what());
     return kExitBadInput;
   } catch (const UsageError& e) {
-    std::cerr << "rtb: " << e.what() << "\n";
+    report("rtb: ", e.what());
     return kExitBadInput;
   } catch (const std::runtime_error& e) {
     // Not the input: an oracle or the machine (no EGL device, Embree failing).
-    std::cerr << "rtb " << app.get_subcommands().front()->get_name() << ": " << e.what() << "\n";
+    report("rtb " + app.get_subcommands().front()->get_name() + ": ", e.what());
     return kExitFailed;
   }
   return 0;

@@ -1,5 +1,9 @@
-// Output files written all or nothing: each under a temporary name first, all renamed at
-// the end, so that a failure leaves nothing behind.
+// Output files written all or nothing. Each file is written under a temporary name in the
+// output directory first; commit() checks every final name (none may be a directory or
+// anything but a regular file) before it renames any. Until then nothing of the run is
+// visible: an Outputs that is destroyed uncommitted (an error) removes its temporary files
+// and the directories it created, and so does SIGINT, SIGTERM or SIGHUP while it is alive
+// (SIGKILL cannot be caught: its temporary files, ".rtb-tmp-*", stay).
 #pragma once
 
 #include <filesystem>
@@ -7,40 +11,31 @@
 #include <utility>
 #include <vector>
 
-#include <projection/errors.h>
-
 namespace rtb {
+
+// Checks, before any work, that `dir` is or can be made an output directory: an existing
+// directory, or a path whose nearest existing ancestor is a writable directory. Creates
+// nothing. Throws projection::InputError naming it otherwise.
+void checkOutputDirectory(const std::string& dir);
 
 class Outputs {
 public:
-  explicit Outputs(std::filesystem::path dir) : dir_(std::move(dir)) {}
-  ~Outputs() {
-    std::error_code ec;
-    for (const auto& [tmp, final] : files_)
-      std::filesystem::remove(tmp, ec);
-  }
-  std::string temp(const std::string& name) {
-    const std::filesystem::path tmp = dir_ / (".rtb-tmp-" + name);
-    files_.emplace_back(tmp, dir_ / name);
-    return tmp.string();
-  }
-  void commit() {
-    for (const auto& [tmp, final] : files_)
-      std::filesystem::rename(tmp, final);
-    files_.clear();
-  }
+  // Checks the directory (checkOutputDirectory); creates it with the first file.
+  explicit Outputs(std::filesystem::path dir);
+  ~Outputs();
+  Outputs(const Outputs&) = delete;
+  Outputs& operator=(const Outputs&) = delete;
+
+  // The temporary path to write the output `name` to.
+  std::string temp(const std::string& name);
+  // Renames every file to its final name; throws projection::InputError naming the first
+  // final name that is taken by a directory (or another non-file), renaming none.
+  void commit();
 
 private:
   std::filesystem::path dir_;
+  std::vector<std::filesystem::path> created_; // directories made here, deepest last
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> files_;
 };
-
-// Creates the output directory; throws projection::InputError naming it when it cannot.
-inline void makeOutputDirectory(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw projection::InputError(dir, 0, "", "cannot create the output directory");
-}
 
 } // namespace rtb

@@ -32,24 +32,21 @@ ordered_json rows(const glm::dmat4& m) {
 
 } // namespace
 
-scene::FrameSpec describeInputs(const std::string& sitePath, const std::string& mesh,
-                                const std::string& sceneFile, uint64_t phantomTriangles, int width,
-                                int height) {
-  scene::Scene sc = !sceneFile.empty() ? scene::loadScene(sceneFile)
-                    : !mesh.empty()    ? scene::meshScene(mesh)
-                                       : scene::defaultScene();
-  if (phantomTriangles > 0)
-    sc.phantomTriangles = phantomTriangles;
-  const std::string siteFile = !sitePath.empty() ? sitePath : sc.resolve(sc.site);
+scene::FrameSpec describeInputs(const FrameRequest& req) {
+  scene::Scene sc = !req.scene.empty()  ? scene::loadScene(req.scene)
+                    : !req.mesh.empty() ? scene::meshScene(req.mesh)
+                                        : scene::defaultScene();
+  if (req.phantomTriangles > 0)
+    sc.phantomTriangles = req.phantomTriangles;
+  const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
   const projection::Site site =
       siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);
-  return scene::describeFrame(sc, site, width, height);
+  return scene::describeFrame(sc, site, req.width, req.height);
 }
 
 RenderResult runRender(const RenderRequest& req) {
   // Everything that can be wrong with the input is found before anything is written.
-  const scene::FrameSpec frame =
-      describeInputs(req.site, req.mesh, req.scene, req.phantomTriangles, req.width, req.height);
+  const scene::FrameSpec frame = describeInputs(req.frame);
   const int width = frame.width, height = frame.height;
   const projection::SiteProjection& sp = frame.site;
   const std::vector<raster::DrawCall> draws = scene::drawCalls(frame);
@@ -73,7 +70,7 @@ RenderResult runRender(const RenderRequest& req) {
 
   raster::Framebuffer fb(width, height);
   fb.clear(raster::packRgba8(0, 0, 0, 255));
-  raster::Rasterizer rasterizer({.isa = req.isa, .threads = req.threads});
+  raster::Rasterizer rasterizer({.isa = req.frame.isa, .threads = req.frame.threads});
   const raster::FrameStats stats = rasterizer.draw(fb, draws);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<uint8_t> color = raster::resolveColor(fb);
@@ -103,7 +100,6 @@ RenderResult runRender(const RenderRequest& req) {
              {"resolve", resolveMs},
              {"total", stats.ms.total() + resolveMs}};
 
-  makeOutputDirectory(req.outDir);
   Outputs out(req.outDir);
   try {
     scene::writeRgba8(out.temp("color.png"), width, height, color);
@@ -111,7 +107,9 @@ RenderResult runRender(const RenderRequest& req) {
     scene::writeUint32(out.temp("prim.exr"), width, height, prim);
     std::ofstream(out.temp("frame.json")) << j.dump(2) << "\n";
     out.commit();
-  } catch (const std::exception& e) {
+  } catch (const projection::InputError&) {
+    throw;
+  } catch (const std::exception& e) { // an image library's error: the directory is at fault
     throw projection::InputError(req.outDir, 0, "", e.what());
   }
   RenderResult r;

@@ -8,16 +8,21 @@
 
 namespace rtb {
 
-struct RenderRequest {
-  std::string site;  // empty: the built-in default site
-  std::string mesh;  // a mesh file, drawn alone
-  std::string scene; // a scene file; with neither, the built-in default scene (the phantom,
-                     // linen half peeled)
-  std::string outDir = "out";
+// The frame options render and crosscheck share.
+struct FrameRequest {
+  std::string site;          // empty: the scene's, else the built-in default site
+  std::string mesh;          // a mesh file, drawn alone
+  std::string scene;         // a scene file; with neither, the built-in default scene (the phantom,
+                             // linen half peeled)
   int width = 0, height = 0; // 0: the projector's resolution, else 1024 x 768
   raster::Isa isa = raster::bestIsa();
   int threads = 0;
   uint64_t phantomTriangles = 0; // 0: the scene's budget
+};
+
+struct RenderRequest {
+  FrameRequest frame;
+  std::string outDir = "out";
 };
 
 struct RenderResult {
@@ -28,9 +33,7 @@ struct RenderResult {
 // The frame that the inputs describe: the scene file, else the mesh file alone, else the
 // built-in default scene; the site given, else the scene's, else the built-in default.
 // Throws projection::InputError for bad input.
-scene::FrameSpec describeInputs(const std::string& site, const std::string& mesh,
-                                const std::string& sceneFile, uint64_t phantomTriangles, int width,
-                                int height);
+scene::FrameSpec describeInputs(const FrameRequest& request);
 
 // Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.
 // Throws projection::InputError for bad input (then nothing is written).

@@ -30,6 +30,6 @@ std::string readInputFile(const std::string& path, std::string_view what, size_t
 std::string printable(std::string_view text, size_t maxChars = 64);
 
 // printable(text) in double quotes: how a value from the input appears in a message.
-std::string quoted(std::string_view text, size_t maxChars = 64);
+std::string quote(std::string_view text, size_t maxChars = 64);
 
 } // namespace projection

@@ -33,6 +33,9 @@ struct Projector {
 
 // Largest projector resolution accepted along either axis (the rasteriser's limit).
 inline constexpr int kMaxResolution = 8192;
+// Throw ratios accepted (real lenses run from about 0.2 to 10).
+inline constexpr double kMinThrowRatio = 0.05;
+inline constexpr double kMaxThrowRatio = 100.0;
 
 struct Plane {
   dvec3 point{0.0};
@@ -51,7 +54,8 @@ public:
   // Throws SetupError ("projector.position", "projector.look_at", "projector.up_hint",
   // "projector.throw_ratio", "projector.lens_shift", "projector.resolution") for
   // non-finite values, lookAt == position, upHint zero or parallel to the axis,
-  // throwRatio <= 0, or a resolution outside [1, kMaxResolution].
+  // throwRatio outside [kMinThrowRatio, kMaxThrowRatio], or a resolution outside
+  // [1, kMaxResolution].
   explicit ProjectorModel(const Projector& p);
 
   const Projector& parameters() const { return p_; }

@@ -64,9 +64,20 @@ struct SiteProjection {
   dmat4 clipFromWorld{1.0}; // keystone * frustum * T
 };
 
+// Smallest fraction of the window a site's projector must light (sampled on a grid of
+// kLitGrid x kLitGrid points of the window): a projector that lights less cannot show the
+// image on the table, whatever the keystone mode.
+inline constexpr double kMinLitFraction = 0.01;
+inline constexpr int kLitGrid = 64;
+
+// The fraction of the window's kLitGrid x kLitGrid sample points (pixel centres of a grid
+// over window NDC) that the projector's image lights.
+double litFraction(const Viewing& v, const ProjectorModel& p);
+
 // Computes the viewing, projector and keystone of a site. A set-up that cannot work
-// (d <= 0, up not perpendicular to normal, a projector looking away, ...) throws
-// InputError naming the file, the line and the field.
+// (d <= 0, up not perpendicular to normal, a projector looking away or lighting less
+// than kMinLitFraction of the window, ...) throws InputError naming the file, the line
+// and the field.
 SiteProjection projectSite(const Site& site);
 
 } // namespace projection

@@ -39,6 +39,14 @@ struct ViewingInput {
 inline constexpr double kMaxUpNormalCosine = 1e-6;
 // Smallest eye-to-window distance d accepted, in metres (d -> 0 is degenerate).
 inline constexpr double kMinEyeDistance = 1e-6;
+// Bounds on what is derived from the fields, each checked so that every matrix is finite
+// and well conditioned and every pattern drawn on the window has a bounded size
+// (docs/conventions.md, "Bounds"):
+inline constexpr double kMinWindowSide = 1e-3;  // metres: width and height at least 1 mm,
+inline constexpr double kMaxWindowAspect = 100; // within a factor of 100 of each other,
+inline constexpr double kMinWindowAngle = 1e-4; // each at least 1e-4 d (0.1 mrad from the eye);
+inline constexpr double kMinDepthRange = 1e-6;  // (far - near) / far at least 1e-6,
+inline constexpr double kMaxFarOverNear = 1e6;  // far / near at most 1e6.
 
 // Every intermediate quantity of section 3.1, named as in the paper.
 struct Viewing {

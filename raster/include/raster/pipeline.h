@@ -25,9 +25,12 @@ struct ClearValues {
   float depth = 1.0f;
 };
 
+// Most threads a Rasterizer runs (a bound on what a caller may ask for).
+inline constexpr int kMaxThreads = 256;
+
 struct RasterOptions {
   Isa isa = bestIsa();
-  int threads = 0;   // 0: all hardware threads
+  int threads = 0;   // 0: all hardware threads; at most kMaxThreads
   int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
 };
 
@@ -53,7 +56,8 @@ struct FrameStats {
 
 class Rasterizer {
 public:
-  // Throws std::invalid_argument for an Isa this CPU lacks, threads < 0 or a bad tile size.
+  // Throws std::invalid_argument for an Isa this CPU lacks, threads outside
+  // [0, kMaxThreads] or a bad tile size.
   explicit Rasterizer(RasterOptions options = {});
   ~Rasterizer();
   Rasterizer(Rasterizer&&) noexcept;

@@ -36,6 +36,10 @@ enum class PhantomObject {
 };
 inline constexpr int kPhantomObjects = 11;
 inline constexpr uint64_t kPaperTriangles = 124355;
+// The phantom budgets accepted (phantom_triangles, rtb --triangles): 2^24 triangles take
+// about 2.7 GB to generate and draw (about 160 bytes a triangle).
+inline constexpr uint64_t kMinPhantomTriangles = 64;
+inline constexpr uint64_t kMaxPhantomTriangles = uint64_t(1) << 24;
 
 struct Material {
   std::string_view name;

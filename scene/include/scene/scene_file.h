@@ -33,6 +33,12 @@
 
 namespace scene {
 
+// What a scene may ask for (docs/conventions.md, "Bounds"): at most kMaxSceneMeshes
+// [[mesh]] tables, and at most kMaxSceneTriangles triangles drawn in all (the phantom's
+// objects and mesh files counted once per [[mesh]] that draws them).
+inline constexpr size_t kMaxSceneMeshes = 256;
+inline constexpr uint64_t kMaxSceneTriangles = uint64_t(1) << 24;
+
 struct SceneMesh {
   std::optional<PhantomObject> phantom;
   std::string file;     // when not a phantom object; as written in the scene file

@@ -1,0 +1,223 @@
+// Hostile input, family by family, as an attacker tries it on the rtb program: each case
+// must end in exit 2 with one printable line on standard error naming the file or option
+// at fault, nothing on standard output and nothing written. Each family here once crashed,
+// hung, ran without bound or gave a wrong verdict.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <projection/site.h>
+
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using testutil::rtb;
+using testutil::Scratch;
+
+// The site text with one line replaced (the first line that starts with `key`); by
+// default, the default site's.
+std::string siteWith(const std::string& key, const std::string& line,
+                     std::string text = std::string(projection::defaultSiteText())) {
+  const size_t at = text.find("\n" + key);
+  REQUIRE(at != std::string::npos);
+  const size_t end = text.find('\n', at + 1);
+  return text.substr(0, at + 1) + line + text.substr(end);
+}
+
+// Runs rtb and checks the contract of bad input; returns standard error.
+std::string refused(const std::string& args, const fs::path& out, const std::string& expect,
+                    const std::string& also = "") {
+  const testutil::Run r = rtb(args);
+  INFO("rtb " << args << "\n" << r.err);
+  CHECK(r.exitCode == 2);
+  CHECK(r.out.empty());
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  for (char c : r.err)
+    if (c != '\n')
+      CHECK(static_cast<unsigned char>(c) >= 0x20);
+  CHECK_THAT(r.err, Catch::Contains(expect));
+  CHECK_THAT(r.err, Catch::Contains(also));
+  CHECK_FALSE(fs::exists(out));
+  return r.err;
+}
+
+} // namespace
+
+TEST_CASE("hostile: numbers are parsed with range checks, conflicting options refused",
+          "[tools][hostile]") {
+  Scratch s;
+  const fs::path out = s.dir / "out";
+  const std::string o = " --out \"" + out.string() + "\"";
+  refused("render --size 4294967360x48" + o, out, "--size \"4294967360x48\"");
+  refused("render --size 64x48x" + o, out, "--size");
+  refused("render --size -64x48" + o, out, "--size");
+  refused("bench --shard 4294967296/4294967297" + o, out, "--shard");
+  refused("bench --shard 3/3" + o, out, "--shard");
+  refused("render --threads 100000" + o, out, "--threads");
+  refused("crosscheck --threads 257" + o, out, "--threads");
+  refused("render --triangles 67108864" + o, out, "--triangles"); // 2^26, once documented
+  refused("render --mesh x.off --triangles 1000" + o, out, "--mesh excludes --triangles");
+  refused("crosscheck --mesh x.off --scene y.toml" + o, out, "--mesh excludes --scene");
+  refused("crosscheck --against embree --gl-driver softpipe" + o, out, "--gl-driver");
+  refused("crosscheck --against embree,vulkan" + o, out, "--against");
+  refused("bench --quick --full" + o, out, "excludes");
+  refused("render --isa \"$(printf 'avx\\033[2J')\"" + o, out, "--isa: avx\\x1b[2J not in");
+}
+
+TEST_CASE("hostile: files that are not regular files, or too large", "[tools][hostile]") {
+  Scratch s;
+  const fs::path out = s.dir / "out";
+  const std::string o = " --out \"" + out.string() + "\"";
+  REQUIRE(::mkfifo((s.dir / "fifo.toml").c_str(), 0600) == 0);
+  fs::create_symlink("/dev/urandom", s.dir / "random.ply");
+  fs::create_directory(s.dir / "dir.json");
+  const std::string big = s.write("big.toml", "");
+  fs::resize_file(big, std::uintmax_t(1) << 31); // sparse
+  refused("explain --site /dev/zero", out, "/dev/zero: cannot read site file: not a regular file");
+  refused("render --site \"" + (s.dir / "fifo.toml").string() + "\"" + o, out,
+          "not a regular file");
+  refused("render --scene /dev/zero" + o, out, "not a regular file");
+  refused("render --scene \"" + s.dir.string() + "\"" + o, out, "it is a directory");
+  refused("render --mesh \"" + (s.dir / "random.ply").string() + "\"" + o, out,
+          "not a regular file");
+  refused("keystone --matrix \"" + (s.dir / "dir.json").string() + "\"" + o, out,
+          "it is a directory");
+  refused("explain --site \"" + big + "\"", out, "too large");
+}
+
+TEST_CASE("hostile: derived quantities are checked and blamed on their field", "[tools][hostile]") {
+  Scratch s;
+  const fs::path out = s.dir / "out";
+  const std::string o = " --out \"" + out.string() + "\"";
+  // The site file, and the line of the field at fault in it.
+  auto site = [&](const std::string& name, const std::string& key, const std::string& line,
+                  const std::string& field) {
+    const std::string text = siteWith(key, line);
+    const size_t at = text.find("\n" + key);
+    const std::string path = s.write(name, text);
+    const auto lineNo = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 2;
+    return std::pair{" --site \"" + path + "\"", fmt::format("{}:{}: {}", name, lineNo, field)};
+  };
+  auto withOut = [&](const char* cmd) {
+    return std::string(cmd) + (std::string(cmd).rfind("explain", 0) == 0 ? "" : o);
+  };
+  // far = 1e-300: d + far == d, the frustum's depth row infinite.
+  const auto [farSite, farAt] = site("far.toml", "far", "far = 1e-300", "frustum.far");
+  for (const char* cmd : {"explain", "explain --json", "render", "crosscheck", "keystone"})
+    refused(withOut(cmd) + farSite, out, farAt, "the depth range is degenerate");
+  // A window a nanometre wide (once an int overflow), 10 um wide (10 GB in keystone).
+  const auto [w9, w9At] = site("w9.toml", "width", "width = 1e-9", "window.width");
+  refused("keystone" + w9 + o, out, w9At, "must be at least 0.001 m");
+  const auto [w5, w5At] = site("w5.toml", "width", "width = 1e-5", "window.width");
+  refused("render" + w5 + o, out, w5At); // not projector.keystone
+  const auto [thin, thinAt] = site("thin.toml", "width", "width = 0.01", "window.width");
+  refused("keystone" + thin + o, out, thinAt, "the window's sides must be within a factor of 100");
+  refused("explain" + site("near.toml", "far", "far = 10.0\nnear = 1e-7", "").first, out,
+          "frustum.near: far / near");
+  // A projector that cannot light the table: looking away, aside, whatever the mode.
+  const std::string none = siteWith("keystone", "keystone = \"none\"");
+  for (const auto& [name, line, text] : std::vector<std::array<std::string, 3>>{
+           {"away.toml", "look_at = [0.0, -10.0, 2.6]", std::string(projection::defaultSiteText())},
+           {"aside.toml", "look_at = [3.0, 0.0, 0.80]", std::string(projection::defaultSiteText())},
+           {"away_none.toml", "look_at = [0.0, -10.0, 2.6]", none}}) {
+    const std::string path = s.write(name, siteWith("look_at", line, text));
+    for (const char* cmd : {"explain", "render", "keystone"})
+      refused(withOut(cmd) + " --site \"" + path + "\"", out, name,
+              "projector.look_at: the projector cannot light the table");
+  }
+  const auto [throwSite, throwAt] =
+      site("throw.toml", "throw_ratio", "throw_ratio = 1e4", "projector.throw_ratio");
+  refused("keystone" + throwSite + o, out, throwAt, "must be within [0.05, 100]");
+}
+
+TEST_CASE("hostile: messages escape and shorten what they quote", "[tools][hostile]") {
+  Scratch s;
+  const fs::path out = s.dir / "out";
+  const std::string esc =
+      refused("explain --site \"" +
+                  s.write("esc.toml", siteWith("keystone", "keystone = \"\\u001b[2J\\nx\"")) + "\"",
+              out, "unknown mode \"\\x1b[2J\\nx\"");
+  CHECK(esc.find('\x1b') == std::string::npos);
+  const std::string nul =
+      refused("explain --site \"" +
+                  s.write("nul.toml", siteWith("keystone", "keystone = \"a\\u0000b\"")) + "\"",
+              out, "unknown mode \"a\\x00b\" (expected");
+  const std::string huge =
+      refused("explain --site \"" +
+                  s.write("huge.toml", siteWith("keystone", "keystone = \"" +
+                                                                std::string(1 << 16, 'k') + "\"")) +
+                  "\"",
+              out, "more bytes)");
+  CHECK(huge.size() < 1000);
+  // A key with an escape in it.
+  refused(
+      "explain --site \"" +
+          s.write("key.toml", siteWith("width", "width = 0.6\n\"\\u001b]0;owned\\u0007\" = 1")) +
+          "\"",
+      out, "window.\\x1b]0;owned\\x07: unknown key");
+}
+
+TEST_CASE("hostile: outputs are all or nothing", "[tools][hostile]") {
+  Scratch s;
+  // An output name taken by a directory: nothing is renamed, no temporary file stays.
+  const fs::path out = s.dir / "taken";
+  fs::create_directories(out / "prim.exr");
+  const testutil::Run r = rtb("render --size 64x48 --out \"" + out.string() + "\"");
+  INFO(r.err);
+  CHECK(r.exitCode == 2);
+  CHECK_THAT(r.err, Catch::Contains("prim.exr: cannot write the output file"));
+  size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    CHECK(e.path().filename() == "prim.exr");
+    ++entries;
+  }
+  CHECK(entries == 1);
+  // An output directory that is a file.
+  const std::string file = s.write("file", "x");
+  refused("render --size 64x48 --out \"" + file + "/sub\"", s.dir / "never",
+          "cannot create the output directory");
+  refused("keystone --out \"" + file + "\"", s.dir / "never", "is not a directory");
+  // Bad input found late: the directory rtb keystone would have made is not left behind.
+  refused("keystone --site \"" + s.write("far.toml", siteWith("far", "far = 1e-300")) +
+              "\" --out \"" + (s.dir / "a" / "b").string() + "\"",
+          s.dir / "a", "frustum.far");
+}
+
+TEST_CASE("hostile: the work a scene asks for is bounded", "[tools][hostile]") {
+  Scratch s;
+  const fs::path out = s.dir / "out";
+  const std::string o = " --out \"" + out.string() + "\"";
+  std::string many;
+  for (int i = 0; i < 257; ++i)
+    many += "[[mesh]]\nphantom = \"liver\"\n";
+  refused("render --scene \"" + s.write("many.toml", many) + "\"" + o, out,
+          "mesh: at most 256 [[mesh]] tables (got 257)");
+  // A mesh of 2^17 triangles drawn 129 times: past 2^24 in all, refused at the 129th.
+  std::string off =
+      "OFF\n" + std::to_string((1 << 17) + 2) + " " + std::to_string(1 << 17) + " 0\n";
+  for (int i = 0; i < (1 << 17) + 2; ++i)
+    off += fmt::format("{} {} 0\n", i % 512, i / 512);
+  for (int i = 0; i < (1 << 17); ++i)
+    off += fmt::format("3 {} {} {}\n", i, i + 1, i + 2);
+  s.write("strip.off", off);
+  std::string repeated;
+  for (int i = 0; i < 129; ++i)
+    repeated += "[[mesh]]\nfile = \"strip.off\"\n";
+  refused("render --scene \"" + s.write("repeated.toml", repeated) + "\"" + o, out,
+          "mesh[128].file: the scene draws more than 16777216 triangles");
+  // The phantom at the largest budget, every object twice: refused before it is built.
+  std::string twice = "phantom_triangles = 16777216\n";
+  for (int k = 0; k < 2; ++k)
+    for (const char* obj : {"skull", "arms", "leg_upper", "knee", "leg_lower", "chest", "spine",
+                            "liver", "heart", "skin", "linen"})
+      twice += fmt::format("[[mesh]]\nphantom = \"{}\"\n", obj);
+  refused("render --scene \"" + s.write("twice.toml", twice) + "\"" + o, out,
+          "the scene draws more than 16777216 triangles");
+}
