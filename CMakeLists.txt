@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(RTB_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(RTB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RTB_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(RTB_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 # Every target of the project gets the same warnings and floating-point rules.
 # -ffp-contract=off: no silent fused multiply-add, so that results do not
@@ -29,6 +30,13 @@ if(RTB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(RTB_FUZZ)
+  # Coverage for libFuzzer in every object; the fuzz targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -45,4 +53,7 @@ add_subdirectory(bench)
 if(RTB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RTB_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -3,7 +3,7 @@
 //
 // Every clipped vertex carries its barycentric coordinates in the submitted triangle,
 // so setup can interpolate the original attributes exactly. An edge shared by two
-// triangles is always cut from the same end (the lexicographically smaller vertex),
+// triangles is always cut from the same end (the one nearer the plane; see intersect),
 // so both get bit-identical points and the mesh stays watertight.
 #include <algorithm>
 #include <cmath>
@@ -51,9 +51,14 @@ bool lexLess(const PolyVertex& a, const PolyVertex& b) {
                                       b.user + kMaxClipPlanes);
 }
 
-// The point where the edge a-b crosses the plane (da, db: distances, opposite signs).
+// The point where the edge a-b crosses the plane (da, db: distances, opposite signs),
+// computed from the end nearer the plane (t <= 1/2), ties going to the lexicographically
+// smaller end. From the far end, t rounds to 1 when the ends differ enormously in size
+// (w = 4e36 at one end, 9e-36 at the other) and a + t (b - a) cancels to w = 0; from the
+// near end the step is small and nothing cancels. Both triangles that share an edge see
+// the same ends and distances, so they cut it from the same end, to the same point.
 PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double db) {
-  if (lexLess(b, a))
+  if (std::abs(db) < std::abs(da) || (std::abs(db) == std::abs(da) && lexLess(b, a)))
     return intersect(b, db, a, da);
   const double t = da / (da - db);
   PolyVertex r;

@@ -76,6 +76,10 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     code = hn::Or(code, bit(hn::Lt(cz, hn::Neg(cw)), kNear));
     code = hn::Or(code, bit(hn::Gt(cz, cw), kFar));
     code = hn::Or(code, bit(hn::Not(hn::Ge(cw, hn::Set(df, kMinW))), kPositiveW)); // NaN too
+    // A vertex whose clip coordinates or plane distances overflowed (or were NaN) is not
+    // drawn: no intersection with it would be finite.
+    auto finite = hn::And(hn::And(hn::IsFinite(cx), hn::IsFinite(cy)),
+                          hn::And(hn::IsFinite(cz), hn::IsFinite(cw)));
     for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
       if (!(draw.clipPlaneMask & (1u << i))) {
         hn::StoreU(hn::Zero(df), df, dist[i]); // a disabled plane: 0, as ever
@@ -88,9 +92,8 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
                   hn::Set(df, pl.w));
       hn::StoreU(d, df, dist[i]);
       code = hn::Or(code, bit(hn::Not(hn::Ge(d, hn::Zero(df))), 1u << (kFirstUserPlane + i)));
+      finite = hn::And(finite, hn::IsFinite(d));
     }
-    const auto finite = hn::And(hn::And(hn::IsFinite(cx), hn::IsFinite(cy)),
-                                hn::And(hn::IsFinite(cz), hn::IsFinite(cw)));
     code = hn::Or(code, bit(hn::Not(finite), kNotFinite));
     hn::StoreU(code, du, codes);
 

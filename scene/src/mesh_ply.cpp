@@ -393,7 +393,7 @@ Mesh parsePly(std::string_view bytes, const std::string& name) {
       vertex = &e;
       for (size_t i = 0; i < e.properties.size(); ++i)
         for (int k = 0; k < 3; ++k)
-          if (e.properties[i].name == std::string_view("xyz" + k, 1)) {
+          if (e.properties[i].name == std::string_view(&"xyz"[k], 1)) {
             if (e.properties[i].listCount)
               headerFail(e.line, fmt::format("vertex property {} must not be a list", "xyz"[k]));
             coordinate[k] = static_cast<int>(i);

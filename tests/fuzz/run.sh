@@ -1,23 +1,33 @@
 #!/usr/bin/env bash
-# Builds the mesh-loading fuzz target with clang (libFuzzer, ASan, UBSan) and runs it
-# briefly from the seed corpus. Skips, saying so, when clang is not installed.
+# Builds the libFuzzer targets (the "fuzz" preset: clang, ASan, UBSan; tests/fuzz/
+# CMakeLists.txt) and runs each for a short while from its seed corpus in
+# tests/fuzz/corpus/<name>, with libFuzzer's limits: 5 s an input, 2 GB of memory. Any
+# crash, sanitizer report, time-out or out-of-memory fails the run, and the input that
+# caused it is kept in build/fuzz/run/<name>/. Usage: tests/fuzz/run.sh [seconds each]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 seconds=${1:-20}
 if ! command -v clang++ >/dev/null; then
-  echo "fuzz: clang++ not installed, mesh fuzzing skipped"
-  exit 0
-fi
-out=build/fuzz
-mkdir -p "$out/corpus"
-clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-  -Iscene/include -Iprojection/include tests/fuzz/mesh_fuzzer.cpp scene/src/mesh_text.cpp \
-  -o "$out/mesh_fuzzer"
-if ! "$out/mesh_fuzzer" -max_total_time="$seconds" -timeout=5 -print_final_stats=1 \
-  -artifact_prefix="$out/" "$out/corpus" tests/fuzz/corpus >"$out/log" 2>&1; then
-  tail -n 40 "$out/log"
-  echo "fuzz: mesh loading FAILED; the input that broke it is in $out/ (crash-*, oom-*, timeout-*)"
+  echo "fuzz: clang++ is not installed (scripts/setup.sh installs it)" >&2
   exit 1
 fi
-tail -n 4 "$out/log"
-echo "fuzz: mesh loading fuzzed for ${seconds} s, no failures"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+failed=()
+for name in mesh site scene matrix raster; do
+  out=build/fuzz/run/$name
+  mkdir -p "$out/corpus"
+  dict=()
+  [ -f "tests/fuzz/$name.dict" ] && dict=(-dict="tests/fuzz/$name.dict")
+  if build/fuzz/tests/fuzz/${name}_fuzzer -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$out/" "${dict[@]}" "$out/corpus" \
+    "tests/fuzz/corpus/$name" >"$out/log" 2>&1; then
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$out/log" | grep -o '[0-9]*$' || echo "?")
+    echo "fuzz: $name: $runs inputs in ${seconds} s, no failures"
+  else
+    tail -n 40 "$out/log"
+    echo "fuzz: $name FAILED; the input that broke it is in $out/ (crash-*, oom-*, timeout-*)"
+    failed+=("$name")
+  fi
+done
+((${#failed[@]} == 0)) || { echo "fuzz: failed: ${failed[*]}" >&2; exit 1; }
