@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <projection/errors.h>
+#include <projection/landing.h>
 #include <projection/site.h>
 #include <projection/toml_fields.h>
 
@@ -90,12 +91,12 @@ Site defaultSite() {
 
 double litFraction(const Viewing& v, const ProjectorModel& p) {
   int lit = 0;
-  for (int j = 0; j < kLitGrid; ++j)
-    for (int i = 0; i < kLitGrid; ++i) {
-      const dvec2 q(-1.0 + (2.0 * i + 1.0) / kLitGrid, -1.0 + (2.0 * j + 1.0) / kLitGrid);
+  for (int j = 0; j < kLandingRows; ++j)
+    for (int i = 0; i < kLandingColumns; ++i) {
+      const dvec2 q(-1.0 + 2.0 * i / (kLandingColumns - 1), -1.0 + 2.0 * j / (kLandingRows - 1));
       lit += p.ndcLighting(v.windowPoint(q)).has_value();
     }
-  return lit / double(kLitGrid * kLitGrid);
+  return lit / double(kLandingColumns * kLandingRows);
 }
 
 SiteProjection projectSite(const Site& site) {

@@ -2,15 +2,23 @@
 // must end in exit 2 with one printable line on standard error naming the file or option
 // at fault, nothing on standard output and nothing written. Each family here once crashed,
 // hung, ran without bound or gave a wrong verdict.
+#include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <rtb/explain.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 
+#include <projection/errors.h>
+#include <projection/landing.h>
 #include <projection/site.h>
+#include <scene/virtual_projector.h>
 
 #include "test_util.h"
 
@@ -18,7 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using testutil::rtb;
 using testutil::Scratch;
 
 // The site text with one line replaced (the first line that starts with `key`); by
@@ -34,7 +41,7 @@ std::string siteWith(const std::string& key, const std::string& line,
 // Runs rtb and checks the contract of bad input; returns standard error.
 std::string refused(const std::string& args, const fs::path& out, const std::string& expect,
                     const std::string& also = "") {
-  const testutil::Run r = rtb(args);
+  const testutil::Run r = testutil::rtb(args);
   INFO("rtb " << args << "\n" << r.err);
   CHECK(r.exitCode == 2);
   CHECK(r.out.empty());
@@ -169,7 +176,7 @@ TEST_CASE("hostile: outputs are all or nothing", "[tools][hostile]") {
   // An output name taken by a directory: nothing is renamed, no temporary file stays.
   const fs::path out = s.dir / "taken";
   fs::create_directories(out / "prim.exr");
-  const testutil::Run r = rtb("render --size 64x48 --out \"" + out.string() + "\"");
+  const testutil::Run r = testutil::rtb("render --size 64x48 --out \"" + out.string() + "\"");
   INFO(r.err);
   CHECK(r.exitCode == 2);
   CHECK_THAT(r.err, Catch::Contains("prim.exr: cannot write the output file"));
@@ -220,4 +227,106 @@ TEST_CASE("hostile: the work a scene asks for is bounded", "[tools][hostile]") {
       twice += fmt::format("[[mesh]]\nphantom = \"{}\"\n", obj);
   refused("render --scene \"" + s.write("twice.toml", twice) + "\"" + o, out,
           "the scene draws more than 16777216 triangles");
+}
+
+namespace {
+
+// A site file at the edges of what the parser accepts: sizes log-uniform over every
+// bound of docs/conventions.md, any orientation, a projector anywhere on the viewer's
+// side pointed near the window.
+std::string edgeSite(std::mt19937_64& rng, int maxResolution) {
+  auto uni = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  auto logUni = [&](double lo, double hi) { return std::exp(uni(std::log(lo), std::log(hi))); };
+  auto vec = [](glm::dvec3 v) { return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", v.x, v.y, v.z); };
+  const double width = logUni(1e-3, 50.0), height = width * logUni(0.01, 100.0);
+  const glm::dvec3 centre(uni(-100, 100), uni(-100, 100), uni(-100, 100));
+  const double d = logUni(1e-3, 5e3);
+  const glm::dvec3 eye = centre + glm::dvec3(uni(-2, 2) * width, uni(-2, 2) * height, d);
+  const glm::dvec3 projector =
+      centre + glm::dvec3(uni(-1, 1) * width, uni(-1, 1) * height, logUni(1e-2, 5e3));
+  const glm::dvec3 lookAt = centre + glm::dvec3(uni(-0.5, 0.5) * width, uni(-0.5, 0.5) * height, 0);
+  const char* modes[] = {"exact", "paper", "paper-printed", "none"};
+  std::string text = fmt::format(
+      "[window]\ncentre = {}\nnormal = [0, 0, {}]\nup = [0, 1, 0]\nwidth = {:.17g}\nheight = "
+      "{:.17g}\n[viewer]\neye = {}\n[frustum]\nfar = {:.17g}\n",
+      vec(centre), uni(0.5, 2.0), width, height, vec(eye), logUni(1e-3, 1e4));
+  if (rng() % 4 != 0)
+    text += fmt::format("[projector]\nposition = {}\nlook_at = {}\nup_hint = [0, 1, 0.1]\n"
+                        "throw_ratio = {:.17g}\nresolution = [{}, {}]\nkeystone = \"{}\"\n",
+                        vec(projector), vec(lookAt), logUni(0.05, 100.0), 1 + rng() % maxResolution,
+                        1 + rng() % maxResolution, modes[rng() % 4]);
+  return text;
+}
+
+void requireFinite(const nlohmann::ordered_json& j) {
+  if (j.is_number_float())
+    REQUIRE(std::isfinite(j.get<double>()));
+  if (j.is_structured())
+    for (const auto& item : j)
+      requireFinite(item);
+}
+
+} // namespace
+
+TEST_CASE("hostile: every site the parser accepts derives finite numbers and bounded work",
+          "[tools][hostile]") {
+  std::mt19937_64 rng(13);
+  int accepted = 0, refused = 0;
+  for (int i = 0; i < 400; ++i) {
+    const std::string text = edgeSite(rng, projection::kMaxResolution);
+    INFO(text);
+    projection::SiteProjection sp;
+    try {
+      sp = projection::projectSite(projection::parseSite(text, "edge.toml"));
+    } catch (const projection::InputError& e) {
+      ++refused;
+      REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
+      continue;
+    }
+    ++accepted;
+    requireFinite(rtb::explainJson(sp)); // explain --json: no NaN, no infinity
+    // What rtb keystone draws and measures is bounded by the site's bounds.
+    const scene::PatternMesh pattern = scene::dotPattern(sp.viewing);
+    REQUIRE(pattern.columns * pattern.rows <= 7 * 799); // spacing min(side) / 8, aspect <= 100
+    if (sp.projector) {
+      const projection::LandingReport l =
+          projection::measureLanding(sp.keystone.matrix, sp.viewing, *sp.projector);
+      REQUIRE(l.samples > 0); // it lights the window
+      REQUIRE_FALSE(std::isnan(l.maxMm));
+    }
+  }
+  INFO(accepted << " accepted, " << refused << " refused");
+  CHECK(accepted > 100);
+  CHECK(refused > 10);
+}
+
+TEST_CASE("hostile: rtb keystone and crosscheck on accepted edge sites stay within memory",
+          "[tools][hostile]") {
+  Scratch s;
+  std::mt19937_64 rng(7);
+  int runs = 0;
+  while (runs < 2) {
+    const std::string text = edgeSite(rng, 96);
+    try {
+      const auto sp = projection::projectSite(projection::parseSite(text, "edge.toml"));
+      if (!sp.projector)
+        continue;
+    } catch (const projection::InputError&) {
+      continue;
+    }
+    const std::string site = s.write(fmt::format("edge{}.toml", runs), text);
+    const std::string out = (s.dir / fmt::format("o{}", runs)).string();
+    for (const char* cmd : {"keystone", "crosscheck --against embree --size 96x64"}) {
+      const testutil::Run r =
+          testutil::rtb(fmt::format("{} --site \"{}\" --out \"{}\"", cmd, site, out));
+      INFO(cmd << "\n" << text << "\n" << r.err);
+      CHECK((r.exitCode == 0 || r.exitCode == 1)); // a verdict, not a crash or bad input
+      rusage u{};
+      REQUIRE(::getrusage(RUSAGE_CHILDREN, &u) == 0);
+      CHECK(u.ru_maxrss < 4L * 1024 * 1024); // KiB: under 4 GiB (ASan included)
+    }
+    ++runs;
+  }
 }

@@ -46,8 +46,12 @@ struct LandingReport {
 // Where K puts window point q (K acts on clip = F T X, F T the viewing's matrices).
 LandingPoint landingOf(const dmat4& K, const Viewing& v, const ProjectorModel& p, const dvec2& q);
 
+// The grid of window points measureLanding samples by default (and litFraction of
+// site.h counts).
+inline constexpr int kLandingColumns = 129, kLandingRows = 97;
+
 // landingOf over an n x m grid of window NDC covering [-1, 1]^2, edges included.
 LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorModel& p,
-                             int columns = 129, int rows = 97);
+                             int columns = kLandingColumns, int rows = kLandingRows);
 
 } // namespace projection

@@ -64,14 +64,13 @@ struct SiteProjection {
   dmat4 clipFromWorld{1.0}; // keystone * frustum * T
 };
 
-// Smallest fraction of the window a site's projector must light (sampled on a grid of
-// kLitGrid x kLitGrid points of the window): a projector that lights less cannot show the
-// image on the table, whatever the keystone mode.
+// Smallest fraction of the window a site's projector must light: a projector that lights
+// less cannot show the image on the table, whatever the keystone mode.
 inline constexpr double kMinLitFraction = 0.01;
-inline constexpr int kLitGrid = 64;
 
-// The fraction of the window's kLitGrid x kLitGrid sample points (pixel centres of a grid
-// over window NDC) that the projector's image lights.
+// The fraction of the window's sample points that the projector's image lights, on the
+// grid that rtb keystone measures landing errors on (kLandingColumns x kLandingRows of
+// landing.h, edges included): an accepted site always has landing samples.
 double litFraction(const Viewing& v, const ProjectorModel& p);
 
 // Computes the viewing, projector and keystone of a site. A set-up that cannot work
