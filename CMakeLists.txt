@@ -42,6 +42,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
 
 add_subdirectory(projection)
 add_subdirectory(raster)
@@ -49,6 +50,26 @@ add_subdirectory(scene)
 add_subdirectory(reference)
 add_subdirectory(tools)
 add_subdirectory(bench)
+
+# The libraries as a CMake package: find_package(rtb) gives rtb::projection, rtb::raster
+# and rtb::scene (cmake/rtbConfig.cmake.in; tests/package builds a consumer against it).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS projection raster scene EXPORT rtbTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(lib projection raster scene)
+  install(DIRECTORY ${lib}/include/${lib} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+set(RTB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rtb)
+install(EXPORT rtbTargets NAMESPACE rtb:: DESTINATION ${RTB_CMAKE_DIR})
+configure_package_config_file(cmake/rtbConfig.cmake.in ${PROJECT_BINARY_DIR}/rtbConfig.cmake
+                              INSTALL_DESTINATION ${RTB_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rtbConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rtbConfig.cmake ${PROJECT_BINARY_DIR}/rtbConfigVersion.cmake
+        DESTINATION ${RTB_CMAKE_DIR})
 
 if(RTB_BUILD_TESTS)
   enable_testing()

@@ -14,7 +14,13 @@ add_library(projection
   src/matrix_file.cpp
   src/toml_fields.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_site.cpp)
-target_include_directories(projection PUBLIC include)
+target_include_directories(projection PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(projection
   PUBLIC glm::glm tomlplusplus::tomlplusplus
-  PRIVATE rtb_options fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE $<BUILD_INTERFACE:rtb_options> fmt::fmt nlohmann_json::nlohmann_json)
+# Results depend on it (docs/conventions.md, "Floating point"): code built against the
+# library's headers gets it too.
+target_compile_options(projection PUBLIC -ffp-contract=off)
+set_target_properties(projection PROPERTIES EXPORT_NAME projection)
+add_library(rtb::projection ALIAS projection)

@@ -1,6 +1,6 @@
-# scene: meshes (strict readers of our own; OpenMesh for mesh processing), images (OpenImageIO), and (to come) the layered phantom,
-# peeling, turntable, level of detail, texture re-projection and interaction.
-find_package(OpenMesh REQUIRED)
+# scene: meshes (strict readers of our own), images (OpenImageIO), the layered phantom,
+# peeling, turntable, the virtual projector; (to come) level of detail, texture
+# re-projection and interaction.
 # OpenImageIO through pkg-config: Debian's CMake package config for it refers to files
 # of other packages (the command-line tools, OpenCV's headers).
 find_package(PkgConfig REQUIRED)
@@ -17,7 +17,13 @@ add_library(scene
   src/frame.cpp
   src/image_io.cpp
   src/virtual_projector.cpp)
-target_include_directories(scene PUBLIC include)
+target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(scene
   PUBLIC projection raster glm::glm
-  PRIVATE rtb_options fmt::fmt OpenMeshCore PkgConfig::OpenImageIO)
+  PRIVATE $<BUILD_INTERFACE:rtb_options> fmt::fmt PkgConfig::OpenImageIO)
+# Results depend on it (docs/conventions.md, "Floating point"): code built against the
+# library's headers gets it too.
+target_compile_options(scene PUBLIC -ffp-contract=off)
+set_target_properties(scene PROPERTIES EXPORT_NAME scene)
+add_library(rtb::scene ALIAS scene)

@@ -31,7 +31,7 @@ add_executable(rtb_tests
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
-                                        PkgConfig::OpenImageIO)
+                                        PkgConfig::OpenImageIO TBB::tbb)
 target_compile_definitions(rtb_tests PRIVATE
   RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -40,3 +40,13 @@ add_dependencies(rtb_tests rtb)
 # -w NoTests: a CTest entry whose name matches no test case (a name with a ";" is split
 # by CMake) fails instead of passing with nothing run.
 catch_discover_tests(rtb_tests EXTRA_ARGS -w NoTests)
+
+# The installed package, as another project uses it.
+set(RTB_CONSUMER_FLAGS "")
+if(RTB_SANITIZE)
+  set(RTB_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME "package: a project of its own builds against the installed rtb package"
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package -DCXX=${CMAKE_CXX_COMPILER}
+                 -DFLAGS=${RTB_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)

@@ -12,4 +12,4 @@ target_link_libraries(rtb_commands
   PRIVATE rtb_options fmt::fmt)
 
 add_executable(rtb rtb/main.cpp)
-target_link_libraries(rtb PRIVATE rtb_commands rtb_options CLI11::CLI11 fmt::fmt)
+target_link_libraries(rtb PRIVATE rtb_commands rtb_options CLI11::CLI11 fmt::fmt TBB::tbb)

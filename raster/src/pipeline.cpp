@@ -4,11 +4,13 @@
 // chunks' outputs are joined in chunk order, so every stage sees the triangles in
 // submission order whatever the number of threads: the output is the same for all.
 #include <algorithm>
+#include <atomic>
+#include <cassert>
 #include <chrono>
 #include <stdexcept>
 #include <string>
 
-#include <tbb/global_control.h>
+#include <hwy/cache_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -62,9 +64,8 @@ void validate(const DrawCall& d, size_t index) {
 } // namespace
 
 struct Rasterizer::Impl {
-  // More threads than cores is allowed (for the determinism tests): lift TBB's limit.
-  std::unique_ptr<tbb::global_control> parallelism;
   tbb::task_arena arena;
+  std::atomic<bool> busy{false}; // a draw() or clear() is running (asserted not to overlap)
   detail::Kernels kernel;
   std::vector<detail::TransformedVertices> vertices;
   // Per chunk of submitted triangles, in order: the clipper's output, its setups, and
@@ -73,12 +74,22 @@ struct Rasterizer::Impl {
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
   std::vector<std::vector<std::vector<uint32_t>>> bins;
 
-  Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {
-    if (threads > tbb::info::default_concurrency())
-      parallelism = std::make_unique<tbb::global_control>(
-          tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-  }
+  Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {}
 };
+
+namespace {
+
+// Marks a Rasterizer busy for one call; asserts that no other call of it overlaps.
+struct BusyScope {
+  std::atomic<bool>& busy;
+  explicit BusyScope(std::atomic<bool>& b) : busy(b) {
+    [[maybe_unused]] const bool already = busy.exchange(true);
+    assert(!already && "raster::Rasterizer: draw() or clear() called while another is running");
+  }
+  ~BusyScope() { busy.store(false); }
+};
+
+} // namespace
 
 Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
   if (!isaSupported(options.isa))
@@ -98,6 +109,7 @@ Rasterizer::Rasterizer(Rasterizer&&) noexcept = default;
 Rasterizer& Rasterizer::operator=(Rasterizer&&) noexcept = default;
 
 void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
+  const BusyScope scope(impl_->busy);
   const size_t rowPixels = static_cast<size_t>(fb.blocksX()) * kBlockPixels;
   impl_->arena.execute([&] {
     tbb::parallel_for(0, fb.blocksY(), [&](int by) {
@@ -118,6 +130,7 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws,
 FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws,
                                 const ClearValues* clear) {
   using namespace detail;
+  const BusyScope scope(impl_->busy);
   for (size_t i = 0; i < draws.size(); ++i)
     validate(draws[i], i);
   FrameStats stats;
@@ -244,8 +257,8 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
           // The records were streamed to memory by setup: ask for a later one early.
           if (j + kPrefetchAhead < bin.size()) {
             const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
-            __builtin_prefetch(ahead);
-            __builtin_prefetch(ahead + sizeof(TriangleSetup) - 1);
+            hwy::Prefetch(ahead);
+            hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
           }
           const TriangleSetup& t = setups[bin[j]];
           in.idx = &d.indices[3 * size_t(t.triangle)];

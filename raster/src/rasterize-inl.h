@@ -12,6 +12,7 @@
 #endif
 
 #include <algorithm>
+#include <bit>
 
 #include <hwy/highway.h>
 
@@ -107,9 +108,9 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
     uint64_t bits = 0;
     for (int b = 0; b < (N + 7) / 8; ++b)
       bits |= uint64_t(bytes[b]) << (8 * b);
-    written += static_cast<uint64_t>(__builtin_popcountll(bits));
+    written += static_cast<uint64_t>(std::popcount(bits));
     for (; bits; bits &= bits - 1) {
-      const int i = __builtin_ctzll(bits);
+      const int i = std::countr_zero(bits);
       if (writeDepth)
         depth[off[i]] = zs[i];
       prim[off[i]] = in.primitiveId;

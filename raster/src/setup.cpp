@@ -8,6 +8,8 @@
 #include <emmintrin.h>
 #endif
 
+#include <hwy/cache_control.h>
+
 #include "stages.h"
 
 namespace raster::detail {
@@ -105,7 +107,9 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
 }
 
 // Stores a set-up record without reading its cache lines first (SSE2 non-temporal
-// stores where the compiler targets it, a plain copy elsewhere).
+// stores where the compiler targets it, a plain copy elsewhere). Not Highway's Stream:
+// that is an op of a SIMD target, and setup is compiled once for the baseline, whose
+// Highway target (EMU128) stores plainly.
 void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
 #if defined(__SSE2__)
   static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
@@ -119,9 +123,7 @@ void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
 }
 
 void streamingDone() {
-#if defined(__SSE2__)
-  _mm_sfence(); // the records are visible to the other threads once the task ends
-#endif
+  hwy::FlushStream(); // the records are visible to the other threads once the task ends
 }
 
 } // namespace

@@ -20,6 +20,8 @@
 #include <rtb/explain.h>
 #include <rtb/keystone.h>
 #include <rtb/render.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include <projection/errors.h>
 #include <projection/input.h>
@@ -228,6 +230,13 @@ int main(int argc, char** argv) {
     report("rtb: ", std::string(e.what()) + " (see rtb --help)");
     return kExitBadInput;
   }
+
+  // More threads than cores when asked for (a Rasterizer leaves TBB's process-wide limit
+  // to its caller).
+  const int threads = std::max(render.frame.threads, cross.frame.threads);
+  std::optional<tbb::global_control> parallelism;
+  if (threads > tbb::info::default_concurrency())
+    parallelism.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
 
   try {
     if (renderCmd->parsed()) {

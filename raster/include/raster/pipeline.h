@@ -54,6 +54,13 @@ struct FrameStats {
   StageTimes ms;
 };
 
+// Threads: a Rasterizer runs each draw in a tbb::task_arena of its own, of
+// options().threads threads; it changes none of TBB's process-wide settings. Running more
+// threads than the machine has cores needs tbb::global_control::max_allowed_parallelism
+// set by the caller (the tests and rtb do). One draw() or clear() at a time per
+// Rasterizer: it keeps its per-frame buffers between frames (checked by an assertion in
+// debug builds). Different Rasterizers may draw at the same time from different threads,
+// each into its own Framebuffer; DrawCalls and Textures are only read, and may be shared.
 class Rasterizer {
 public:
   // Throws std::invalid_argument for an Isa this CPU lacks, threads outside
@@ -67,7 +74,9 @@ public:
 
   // Draws the calls in order into fb. Throws std::invalid_argument for malformed draw
   // calls (index out of range, attribute arrays of the wrong size, a Textured draw
-  // without a texture), before anything is drawn or cleared.
+  // without a texture), before anything is drawn or cleared. The caller guarantees
+  // (asserted): no other draw() or clear() of this Rasterizer is running, and neither fb
+  // nor any DrawCall's arrays change until it returns.
   FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws);
   // The same after clearing fb to `clearFirst`: the result of clear() then draw(), but
   // each tile is cleared by the thread that draws it, just before, while its pixels are
