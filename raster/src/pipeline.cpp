@@ -75,6 +75,19 @@ struct Rasterizer::Impl {
   std::vector<std::vector<std::vector<uint32_t>>> bins;
 
   Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {}
+
+  // The phases of a frame (drawImpl), each over every draw call, in parallel inside.
+  void transformVertices(std::span<const DrawCall> draws, const detail::Viewport& vp,
+                         FrameStats& stats);
+  void clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
+                    const detail::TileGrid& grid, FrameStats& stats);
+  void rasterizeTiles(Framebuffer& fb, std::span<const DrawCall> draws,
+                      const detail::TileGrid& grid, const ClearValues* clear, FrameStats& stats);
+  // One tile: (clear ->) rasterise -> depth -> shade every triangle binned to it, in
+  // submission order. Returns the fragments written.
+  uint64_t rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
+                         const detail::TileGrid& grid, size_t tile, const ClearValues* clear,
+                         const std::vector<glm::vec3>& lights) const;
 };
 
 namespace {
@@ -127,151 +140,174 @@ FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws,
   return drawImpl(fb, draws, &clearFirst);
 }
 
+// A frame, tinyrenderer's loop in stages: transform every vertex; clip, set up and bin
+// every triangle; then draw the tiles, each on one thread.
 FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws,
                                 const ClearValues* clear) {
-  using namespace detail;
   const BusyScope scope(impl_->busy);
   for (size_t i = 0; i < draws.size(); ++i)
-    validate(draws[i], i);
+    validate(draws[i], i); // before anything is drawn or cleared
   FrameStats stats;
   stats.isa = options_.isa;
   stats.threads = options_.threads;
-  const Viewport vp = makeViewport(fb.width(), fb.height());
+  const detail::Viewport vp = detail::makeViewport(fb.width(), fb.height());
+  const detail::TileGrid grid = detail::makeTileGrid(options_.tileSize, fb.width(), fb.height());
   Impl& m = *impl_;
-
-  impl_->arena.execute([&] {
-    // vertex
+  m.arena.execute([&] {
     auto t0 = Clock::now();
-    m.vertices.resize(draws.size());
-    struct VertexChunk {
-      uint32_t draw;
-      size_t first, last;
-    };
-    std::vector<VertexChunk> vchunks;
-    for (size_t di = 0; di < draws.size(); ++di) {
-      const DrawCall& d = draws[di];
-      TransformedVertices& tv = m.vertices[di];
-      const size_t n = d.positions.size();
-      tv.clip.resize(n);
-      tv.outcodes.resize(n);
-      // Distances only where the draw has user planes (else the vector stays empty); every
-      // one is written by transformVertices.
-      tv.planeDistances.resize(d.clipPlaneMask ? n * kMaxClipPlanes : 0);
-      tv.windowXY.resize(n);
-      tv.windowZW.resize(n);
-      for (size_t f = 0; f < n; f += kVerticesPerChunk)
-        vchunks.push_back({static_cast<uint32_t>(di), f, std::min(n, f + kVerticesPerChunk)});
-      stats.submitted += d.indices.size() / 3;
-    }
-    // One parallel loop over the chunks of every draw.
-    tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
-      const VertexChunk& ch = vchunks[c];
-      m.kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, m.vertices[ch.draw]);
-    });
+    m.transformVertices(draws, vp, stats); // object -> clip -> window, outcodes
     stats.ms.vertex = msSince(t0);
-
-    // clip, setup and bin, chunk by chunk of the submitted triangles, in one task each:
-    // the clipper's output goes straight to setup while it is in the core's cache, and
-    // each triangle is binned as it is set up, its record streamed to memory (stages.h):
-    // bins[chunk][tile] lists indices into setupParts[chunk]
     t0 = Clock::now();
-    struct Chunk {
-      uint32_t draw, first, last;
-    };
-    std::vector<Chunk> chunks;
-    for (uint32_t di = 0; di < draws.size(); ++di) {
-      const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
-      for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
-        chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
-    }
-    const size_t nChunks = chunks.size();
-    const TileGrid grid = makeTileGrid(options_.tileSize, fb.width(), fb.height());
-    const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
-    m.clipParts.resize(nChunks);
-    m.setupParts.resize(nChunks);
-    m.bins.resize(nChunks);
-    std::vector<SetupCounts> setupCounts(nChunks);
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, nChunks, 1),
-        [&](const tbb::blocked_range<size_t>& range) {
-          for (size_t c = range.begin(); c != range.end(); ++c) {
-            const Chunk& ch = chunks[c];
-            ClipOutput& part = m.clipParts[c];
-            part.clear();
-            part.draw = ch.draw;
-            clipTriangles(draws[ch.draw], m.vertices[ch.draw], vp, ch.first, ch.last, part);
-            auto& b = m.bins[c];
-            b.resize(tiles);
-            for (auto& v : b)
-              v.clear();
-            setupTriangles(part, draws[ch.draw], m.vertices[ch.draw], vp, grid, m.setupParts[c], b,
-                           setupCounts[c]);
-          }
-        },
-        tbb::simple_partitioner());
-    uint64_t culled = 0;
-    for (size_t c = 0; c < nChunks; ++c) {
-      stats.clipped += m.clipParts[c].needClipping;
-      stats.afterClip += m.clipParts[c].refs.size();
-      culled += setupCounts[c].culled;
-    }
-    stats.afterCull = stats.afterClip - culled;
+    m.clipSetupBin(draws, vp, grid, stats); // -> set-up records in per-tile bins
     stats.ms.clipSetupBin = msSince(t0);
-
-    // (clear ->) rasterise -> depth -> shade, tile by tile
     t0 = Clock::now();
-    std::vector<uint64_t> written(tiles, 0);
-    std::vector<glm::vec3> lights(draws.size()); // each draw's light, normalised once
-    for (size_t di = 0; di < draws.size(); ++di) {
-      const float l = glm::length(draws[di].state.lightDirection);
-      lights[di] = l > 0.0f ? draws[di].state.lightDirection / l : glm::vec3(0.0f);
-    }
-    const int blocksPerTile = grid.tileSize / kBlockSize;
-    tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
-      const int tx = static_cast<int>(tile % grid.tilesX),
-                ty = static_cast<int>(tile / grid.tilesX);
-      const TileRect rect{tx * grid.tileSize, ty * grid.tileSize,
-                          std::min(fb.width(), (tx + 1) * grid.tileSize),
-                          std::min(fb.height(), (ty + 1) * grid.tileSize)};
-      if (clear) // the tile's whole blocks, padding beyond the target's edge included
-        for (int by = rect.y0 / kBlockSize; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile);
-             ++by)
-          for (int bx = rect.x0 / kBlockSize; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile);
-               ++bx)
-            fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
-      ShadeInputs in{};
-      for (size_t c = 0; c < nChunks; ++c) {
-        const std::vector<uint32_t>& bin = m.bins[c][tile];
-        if (bin.empty())
-          continue;
-        const TriangleSetup* setups = m.setupParts[c].data();
-        const DrawCall& d = draws[m.clipParts[c].draw]; // one draw per chunk
-        in.state = &d.state;
-        in.hasColors = !d.colors.empty();
-        in.hasNormals = !d.normals.empty();
-        in.colors = d.colors.data();
-        in.normals = d.normals.data();
-        in.uvs = d.uvs.data();
-        in.light = lights[m.clipParts[c].draw];
-        for (size_t j = 0; j < bin.size(); ++j) {
-          // The records were streamed to memory by setup: ask for a later one early.
-          if (j + kPrefetchAhead < bin.size()) {
-            const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
-            hwy::Prefetch(ahead);
-            hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
-          }
-          const TriangleSetup& t = setups[bin[j]];
-          in.idx = &d.indices[3 * size_t(t.triangle)];
-          in.primitiveId = d.primitiveBase + t.triangle;
-          written[tile] += m.kernel.rasterizeTriangle(t, in, rect, fb);
-        }
-      }
-    });
-    for (uint64_t w : written)
-      stats.pixelsShaded += w;
+    m.rasterizeTiles(fb, draws, grid, clear, stats); // -> pixels
     stats.ms.rasterize = msSince(t0);
   });
   return stats;
+}
+
+void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
+                                         const detail::Viewport& vp, FrameStats& stats) {
+  using namespace detail;
+  vertices.resize(draws.size());
+  struct VertexChunk {
+    uint32_t draw;
+    size_t first, last;
+  };
+  std::vector<VertexChunk> vchunks;
+  for (size_t di = 0; di < draws.size(); ++di) {
+    const DrawCall& d = draws[di];
+    TransformedVertices& tv = vertices[di];
+    const size_t n = d.positions.size();
+    tv.clip.resize(n);
+    tv.outcodes.resize(n);
+    // Distances only where the draw has user planes (else the vector stays empty); every
+    // one is written by transformVertices.
+    tv.planeDistances.resize(d.clipPlaneMask ? n * kMaxClipPlanes : 0);
+    tv.windowXY.resize(n);
+    tv.windowZW.resize(n);
+    for (size_t f = 0; f < n; f += kVerticesPerChunk)
+      vchunks.push_back({static_cast<uint32_t>(di), f, std::min(n, f + kVerticesPerChunk)});
+    stats.submitted += d.indices.size() / 3;
+  }
+  // One parallel loop over the chunks of every draw.
+  tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
+    const VertexChunk& ch = vchunks[c];
+    kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
+  });
+}
+
+// Clip, setup and bin, chunk by chunk of the submitted triangles, in one task each: the
+// clipper's output goes straight to setup while it is in the core's cache, and each
+// triangle is binned as it is set up, its record streamed to memory (stages.h):
+// bins[chunk][tile] lists indices into setupParts[chunk].
+void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
+                                    const detail::TileGrid& grid, FrameStats& stats) {
+  using namespace detail;
+  struct Chunk {
+    uint32_t draw, first, last;
+  };
+  std::vector<Chunk> chunks;
+  for (uint32_t di = 0; di < draws.size(); ++di) {
+    const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
+    for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
+      chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
+  }
+  const size_t nChunks = chunks.size();
+  const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
+  clipParts.resize(nChunks);
+  setupParts.resize(nChunks);
+  bins.resize(nChunks);
+  std::vector<SetupCounts> setupCounts(nChunks);
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, nChunks, 1),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t c = range.begin(); c != range.end(); ++c) {
+          const Chunk& ch = chunks[c];
+          ClipOutput& part = clipParts[c];
+          part.clear();
+          part.draw = ch.draw;
+          clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
+          auto& b = bins[c];
+          b.resize(tiles);
+          for (auto& v : b)
+            v.clear();
+          setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c], b,
+                         setupCounts[c]);
+        }
+      },
+      tbb::simple_partitioner());
+  uint64_t culled = 0;
+  for (size_t c = 0; c < nChunks; ++c) {
+    stats.clipped += clipParts[c].needClipping;
+    stats.afterClip += clipParts[c].refs.size();
+    culled += setupCounts[c].culled;
+  }
+  stats.afterCull = stats.afterClip - culled;
+}
+
+void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall> draws,
+                                      const detail::TileGrid& grid, const ClearValues* clear,
+                                      FrameStats& stats) {
+  const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
+  std::vector<uint64_t> written(tiles, 0);
+  std::vector<glm::vec3> lights(draws.size()); // each draw's light, normalised once
+  for (size_t di = 0; di < draws.size(); ++di) {
+    const float l = glm::length(draws[di].state.lightDirection);
+    lights[di] = l > 0.0f ? draws[di].state.lightDirection / l : glm::vec3(0.0f);
+  }
+  tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
+    written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights);
+  });
+  for (uint64_t w : written)
+    stats.pixelsShaded += w;
+}
+
+uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
+                                         const detail::TileGrid& grid, size_t tile,
+                                         const ClearValues* clear,
+                                         const std::vector<glm::vec3>& lights) const {
+  using namespace detail;
+  const int blocksPerTile = grid.tileSize / kBlockSize;
+  const int tx = static_cast<int>(tile % grid.tilesX), ty = static_cast<int>(tile / grid.tilesX);
+  const TileRect rect{tx * grid.tileSize, ty * grid.tileSize,
+                      std::min(fb.width(), (tx + 1) * grid.tileSize),
+                      std::min(fb.height(), (ty + 1) * grid.tileSize)};
+  if (clear) // the tile's whole blocks, padding beyond the target's edge included
+    for (int by = rect.y0 / kBlockSize; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile); ++by)
+      for (int bx = rect.x0 / kBlockSize; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile);
+           ++bx)
+        fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
+  uint64_t written = 0;
+  ShadeInputs in{};
+  for (size_t c = 0; c < bins.size(); ++c) {
+    const std::vector<uint32_t>& bin = bins[c][tile];
+    if (bin.empty())
+      continue;
+    const TriangleSetup* setups = setupParts[c].data();
+    const DrawCall& d = draws[clipParts[c].draw]; // one draw per chunk
+    in.state = &d.state;
+    in.hasColors = !d.colors.empty();
+    in.hasNormals = !d.normals.empty();
+    in.colors = d.colors.data();
+    in.normals = d.normals.data();
+    in.uvs = d.uvs.data();
+    in.light = lights[clipParts[c].draw];
+    for (size_t j = 0; j < bin.size(); ++j) {
+      // The records were streamed to memory by setup: ask for a later one early.
+      if (j + kPrefetchAhead < bin.size()) {
+        const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
+        hwy::Prefetch(ahead);
+        hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
+      }
+      const TriangleSetup& t = setups[bin[j]];
+      in.idx = &d.indices[3 * size_t(t.triangle)];
+      in.primitiveId = d.primitiveBase + t.triangle;
+      written += kernel.rasterizeTriangle(t, in, rect, fb);
+    }
+  }
+  return written;
 }
 
 } // namespace raster
