@@ -13,7 +13,8 @@ add_library(raster
   src/bin.cpp
   src/kernels.cpp # rasterize-inl.h, depth-inl.h, shade-inl.h per SIMD target
   src/resolve.cpp
-  src/pipeline.cpp)
+  src/pipeline.cpp
+  src/reference.cpp) # the readable reference for coverage (raster/reference.h)
 target_include_directories(raster PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include> PRIVATE src)
 target_link_libraries(raster

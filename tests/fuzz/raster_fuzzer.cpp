@@ -107,9 +107,9 @@ void gridCase(Bytes& in, const Options& o) {
     glm::vec3 v[3];
     for (int k = 0; k < 3; ++k) {
       // Sub-pixel positions within the viewport and a margin of 4 pixels.
-      t.X[k] = static_cast<int64_t>(in.u32() % ((kWidth + 8) * rtest::kSub)) - 4 * rtest::kSub;
-      t.Y[k] = static_cast<int64_t>(in.u32() % ((kHeight + 8) * rtest::kSub)) - 4 * rtest::kSub;
-      v[k] = rtest::sub(t.X[k], t.Y[k], 0.0f);
+      t.x[k] = static_cast<int64_t>(in.u32() % ((kWidth + 8) * rtest::kSub)) - 4 * rtest::kSub;
+      t.y[k] = static_cast<int64_t>(in.u32() % ((kHeight + 8) * rtest::kSub)) - 4 * rtest::kSub;
+      v[k] = rtest::sub(t.x[k], t.y[k], 0.0f);
     }
     m.triangle(v[0], v[1], v[2]);
     const Framebuffer fb = drawChecked({m.draw(clipFromWindow, stateFor(o))}, o);

@@ -152,17 +152,17 @@ TEST_CASE("the int64 reference rasteriser agrees bit for bit", "[raster][fill]")
     const int64_t py = std::uniform_int_distribution<int64_t>(0, H - 1)(rng) * kSub + kSub / 2;
     std::uniform_int_distribution<int64_t> shift(-1, 1), far(-400, 400);
     RefTriangle t;
-    t.X[0] = px + shift(rng);
-    t.Y[0] = py + shift(rng);
-    t.X[1] = px + far(rng);
-    t.Y[1] = py + shift(rng);
-    t.X[2] = px + shift(rng);
-    t.Y[2] = py + far(rng);
+    t.x[0] = px + shift(rng);
+    t.y[0] = py + shift(rng);
+    t.x[1] = px + far(rng);
+    t.y[1] = py + shift(rng);
+    t.x[2] = px + shift(rng);
+    t.y[2] = py + far(rng);
     tris.push_back(t);
   }
   Mesh mesh;
   for (const RefTriangle& t : tris)
-    mesh.triangle(sub(t.X[0], t.Y[0]), sub(t.X[1], t.Y[1]), sub(t.X[2], t.Y[2]));
+    mesh.triangle(sub(t.x[0], t.y[0]), sub(t.x[1], t.y[1]), sub(t.x[2], t.y[2]));
 
   // Draw in batches, each in a cleared target, so that every triangle is compared.
   const size_t batch = 2000;

@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include <raster/pipeline.h>
+#include <raster/reference.h>
 
 namespace rtest {
 
@@ -105,32 +106,10 @@ inline std::vector<int> countBuffer(int width, int height, const Mesh& mesh,
   return count;
 }
 
-// The reference rasteriser, written plainly: a triangle with vertices on the sub-pixel
-// grid covers pixel (i, j) iff its centre (256 i + 128, 256 j + 128) is strictly inside
-// every edge, or on an edge that is a top or left edge (y up, counter-clockwise).
-struct RefTriangle {
-  int64_t X[3], Y[3];
-};
-
+// The reference rasteriser (raster/reference.h), under the tests' names.
+using RefTriangle = SnappedTriangle;
 inline bool refCovers(const RefTriangle& t, int i, int j) {
-  int64_t X[3] = {t.X[0], t.X[1], t.X[2]}, Y[3] = {t.Y[0], t.Y[1], t.Y[2]};
-  const int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  if (area == 0)
-    return false;
-  if (area < 0) { // make it counter-clockwise
-    std::swap(X[1], X[2]);
-    std::swap(Y[1], Y[2]);
-  }
-  const int64_t px = int64_t(kSub) * i + kSub / 2, py = int64_t(kSub) * j + kSub / 2;
-  for (int e = 0; e < 3; ++e) {
-    const int a = e, b = (e + 1) % 3;
-    const int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
-    const int64_t E = dx * (py - Y[a]) - dy * (px - X[a]); // > 0 on the inside
-    const bool topLeft = dy < 0 || (dy == 0 && dx < 0);
-    if (E < 0 || (E == 0 && !topLeft))
-      return false;
-  }
-  return true;
+  return referenceCovers(t, i, j);
 }
 
 } // namespace rtest

@@ -3,7 +3,10 @@
 //
 // scalar  Highway's HWY_SCALAR target: one lane, plain C++ arithmetic; the reference.
 // sse4    SSE4.2, 4 float lanes.   avx2  AVX2, 8 lanes.   avx512  AVX-512 (F/BW/DQ/VL), 16 lanes.
-// Every target gives bit-identical output (tests/raster/isa_test.cpp).
+// Every target gives bit-identical output (tests/raster/isa_test.cpp). The scalar target
+// skips the one-pass path for small triangles (rasterize-inl.h: it needs a lane group of
+// at least 4 pixels) and draws them by the block path, which computes the same integers
+// and floating-point operations: the output is the same, only slower.
 #pragma once
 
 #include <optional>
