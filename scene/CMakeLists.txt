@@ -16,7 +16,8 @@ add_library(scene
   src/instance.cpp
   src/frame.cpp
   src/image_io.cpp
-  src/virtual_projector.cpp)
+  src/virtual_projector.cpp
+  src/heatmap.cpp)
 target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scene

@@ -66,4 +66,55 @@ LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorMo
   return r;
 }
 
+DepthSweep depthSweep(const dmat4& K, const Viewing& v, const ProjectorModel& p) {
+  DepthSweep d;
+  d.width = p.parameters().resolution.x;
+  d.height = p.parameters().resolution.y;
+  const size_t n = static_cast<size_t>(d.width) * d.height;
+  for (auto* f : {&d.g, &d.effectiveNear, &d.effectiveFar, &d.rangeUsed, &d.bitsLost})
+    f->assign(n, 0.0);
+  auto set = [](std::vector<double>& f, DepthSweep::Range& r, size_t k, double x) {
+    f[k] = x;
+    if (std::isfinite(x)) {
+      r.lo = std::min(r.lo, x);
+      r.hi = std::max(r.hi, x);
+    }
+  };
+  for (int j = 0; j < d.height; ++j)
+    for (int i = 0; i < d.width; ++i) {
+      const auto a = depthAt(K, v, p.pixelToNdc(dvec2(i + 0.5, j + 0.5)));
+      if (!a) {
+        ++d.nonPositive;
+        continue;
+      }
+      const size_t k = static_cast<size_t>(j) * d.width + i;
+      set(d.g, d.gRange, k, a->g);
+      set(d.effectiveNear, d.nearRange, k, a->effectiveNear);
+      set(d.effectiveFar, d.farRange, k, a->effectiveFar);
+      set(d.rangeUsed, d.rangeRange, k, a->rangeUsed);
+      set(d.bitsLost, d.bitsRange, k, -std::log2(a->rangeUsed));
+      d.clipping += a->clipsKept;
+    }
+  d.orderingKept = row(K, 2).z > 0.0 && d.nonPositive == 0;
+  return d;
+}
+
+Parallax parallaxOnWindow(const Viewing& v, const dvec3& eyeA, const dvec3& eyeB,
+                          std::span<const dvec3> points) {
+  // Where the eye at `eye` sees x on the window plane.
+  auto seen = [&](const dvec3& eye, const dvec3& x) {
+    const double t = glm::dot(v.C - eye, v.n) / glm::dot(x - eye, v.n);
+    return eye + (x - eye) * t;
+  };
+  Parallax r;
+  double sum = 0.0;
+  for (const dvec3& x : points) {
+    const double e = 1e3 * glm::length(seen(eyeA, x) - seen(eyeB, x));
+    r.maxMm = std::max(r.maxMm, e);
+    sum += e;
+  }
+  r.meanMm = points.empty() ? 0.0 : sum / static_cast<double>(points.size());
+  return r;
+}
+
 } // namespace projection

@@ -1,6 +1,11 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
 #include <fmt/format.h>
 
 #include <reference/image.h>
+#include <scene/virtual_projector.h>
 
 namespace reference {
 
@@ -45,6 +50,50 @@ Image renderOurs(const scene::FrameSpec& frame, std::span<const raster::DrawCall
     }
   img.renderer = fmt::format("ours ({}, {} threads)", raster::toString(s.isa), s.threads);
   return img;
+}
+
+ImageDifference difference(const Image& a, const Image& b) {
+  ImageDifference d;
+  d.map = Image(a.width, a.height);
+  double sum = 0.0;
+  size_t off = 0;
+  for (size_t k = 0; k < a.color.size(); ++k) {
+    int worst = 0;
+    uint8_t ch[3];
+    for (int c = 0; c < 3; ++c) {
+      const int x = static_cast<int>((a.color[k] >> (8 * c)) & 0xFF);
+      const int y = static_cast<int>((b.color[k] >> (8 * c)) & 0xFF);
+      sum += std::abs(x - y);
+      worst = std::max(worst, std::abs(x - y));
+      ch[c] = static_cast<uint8_t>(std::min(255, 4 * std::abs(x - y)));
+    }
+    off += worst > ImageDifference::kOff;
+    d.map.color[k] = raster::packRgba8(ch[0], ch[1], ch[2], 255);
+  }
+  d.mean = sum / (3.0 * static_cast<double>(a.color.size()));
+  d.fraction = static_cast<double>(off) / static_cast<double>(a.color.size());
+  return d;
+}
+
+Image tableImage(const Image& frame, const projection::Viewing& v,
+                 const projection::ProjectorModel& p, int width, int height) {
+  scene::GrayImage channel[3];
+  for (int c = 0; c < 3; ++c) {
+    channel[c].width = frame.width;
+    channel[c].height = frame.height;
+    channel[c].values.resize(frame.color.size());
+    for (size_t k = 0; k < frame.color.size(); ++k)
+      channel[c].values[k] = static_cast<float>((frame.color[k] >> (8 * c)) & 0xFF) / 255.0f;
+    channel[c] = scene::simulateWindow(channel[c], v, p, width, height);
+  }
+  Image out(width, height);
+  auto byte = [](float x) {
+    return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f));
+  };
+  for (size_t k = 0; k < out.color.size(); ++k)
+    out.color[k] = raster::packRgba8(byte(channel[0].values[k]), byte(channel[1].values[k]),
+                                     byte(channel[2].values[k]), 255);
+  return out;
 }
 
 } // namespace reference

@@ -4,6 +4,8 @@
 // does to depth, pixel by pixel.
 #include <numbers>
 #include <random>
+#include <span>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -145,4 +147,48 @@ TEST_CASE("depth under the keystone, pixel by pixel, for each z row", "[projecti
         CHECK_FALSE(e.clipsKeptGeometry);
     }
   }
+}
+
+TEST_CASE("the depth sweep and the parallax rtb keystone reports", "[projection][landing]") {
+  const SiteProjection sp = projectSite(defaultSite());
+  const Viewing& v = sp.viewing;
+  const ProjectorModel& p = *sp.projector;
+  // Every pixel agrees with depthAt at its centre; the ranges hold the extremes.
+  for (ZRow z : {ZRow::Paper, ZRow::Normalised, ZRow::NearExact}) {
+    const dmat4 Kz = withZRow(sp.keystone.matrix, z, v, "test");
+    const DepthSweep d = depthSweep(Kz, v, p);
+    REQUIRE(d.width == p.parameters().resolution.x);
+    REQUIRE(d.g.size() == size_t(d.width) * d.height);
+    REQUIRE(d.nonPositive == 0);
+    REQUIRE(d.orderingKept);
+    for (const auto& [i, j] :
+         {std::pair{0, 0}, {d.width - 1, 0}, {17, 401}, {d.width - 1, d.height - 1}}) {
+      const auto a = depthAt(Kz, v, p.pixelToNdc(dvec2(i + 0.5, j + 0.5)));
+      REQUIRE(a);
+      const size_t k = size_t(j) * d.width + i;
+      REQUIRE(d.g[k] == a->g);
+      REQUIRE(d.rangeUsed[k] == a->rangeUsed);
+      REQUIRE(d.bitsLost[k] == -std::log2(a->rangeUsed));
+      REQUIRE(d.gRange.lo <= a->g);
+      REQUIRE(d.gRange.hi >= a->g);
+    }
+  }
+  // A matrix whose w' changes sign over the image: counted, and ordering is lost.
+  dmat4 flip(1.0);
+  setRow(flip, 3, dvec4(1.0, 0.0, 0.0, 0.0)); // w' = x
+  const DepthSweep bad = depthSweep(flip, v, p);
+  REQUIRE(bad.nonPositive > 0);
+  REQUIRE_FALSE(bad.orderingKept);
+
+  // Parallax: none for one eye, none for points on the window plane; for a point at
+  // depth t below the plane and eyes e apart at height d, e t / (d + t) on the window.
+  const dvec3 below = v.C - 0.3 * v.n;
+  const std::vector<dvec3> points = {v.C, v.C + 0.2 * v.h, below};
+  REQUIRE(parallaxOnWindow(v, v.VP, v.VP, points).maxMm == 0.0);
+  const dvec3 other = v.VP + 0.065 * v.h;
+  const Parallax onPlane = parallaxOnWindow(v, v.VP, other, std::span(points.data(), 2));
+  REQUIRE(onPlane.maxMm < 1e-9);
+  const Parallax par = parallaxOnWindow(v, v.VP, other, points);
+  REQUIRE(par.maxMm == Approx(1e3 * 0.065 * 0.3 / (v.d + 0.3)).epsilon(1e-12));
+  REQUIRE(par.meanMm == Approx(par.maxMm / 3).epsilon(1e-9));
 }

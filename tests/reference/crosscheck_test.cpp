@@ -1,7 +1,9 @@
 // The cross-checks (docs/crosscheck.md): ours against the Embree ray caster and OpenGL
 // over a matrix of scenes, eyes, keystone modes and clip planes; the rules can fail.
+#include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <limits>
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
@@ -12,6 +14,7 @@
 #include <reference/embree.h>
 #include <reference/gl.h>
 #include <scene/frame.h>
+#include <scene/heatmap.h>
 #include <scene/scene_file.h>
 
 namespace fs = std::filesystem;
@@ -324,4 +327,35 @@ TEST_CASE("back-face culling: ours and GL cull alike, and a closed mesh looks th
   CHECK(differ <= c.color.size() / 1000);
   CHECK(sb.afterCull < sa.afterCull);
   CHECK(sb.pixelsShaded < sa.pixelsShaded);
+}
+
+TEST_CASE("image difference and the heat maps rtb keystone writes", "[reference][keystone]") {
+  reference::Image a(4, 2), b(4, 2);
+  for (size_t k = 0; k < a.color.size(); ++k) {
+    a.color[k] = raster::packRgba8(100, 100, 100, 255);
+    b.color[k] = raster::packRgba8(100, 100, k < 2 ? 130 : 110, 255); // blue +30 or +10
+  }
+  const reference::ImageDifference same = reference::difference(a, a);
+  REQUIRE(same.mean == 0.0);
+  REQUIRE(same.fraction == 0.0);
+  const reference::ImageDifference d = reference::difference(a, b);
+  REQUIRE(d.mean == Approx((2 * 30 + 6 * 10) / 24.0));
+  REQUIRE(d.fraction == 2.0 / 8.0); // off by more than 24 in a channel
+  REQUIRE(d.map.color[0] == raster::packRgba8(0, 0, 120, 255));
+  // The ramp's ends; a constant field in one colour; white where a value is unbounded.
+  uint8_t lo[4], hi[4];
+  scene::rampColour(0.0, lo);
+  scene::rampColour(1.0, hi);
+  REQUIRE((lo[0] == 0 && lo[2] == 255));               // blue
+  REQUIRE((hi[0] == 255 && hi[1] == 0 && hi[2] == 0)); // red
+  const std::vector<double> field = {1.0, 2.0, std::numeric_limits<double>::infinity(), 2.0};
+  const std::vector<uint8_t> map = scene::heatMap(field, 2, 2, 1.0, 2.0); // rows bottom-up in
+  REQUIRE(map.size() == 16);
+  REQUIRE(
+      std::equal(map.begin() + 8, map.begin() + 12, lo)); // (0, 0) = 1: the bottom row, out last
+  REQUIRE(std::equal(map.begin() + 12, map.begin() + 16, hi)); // (1, 0) = 2: red
+  REQUIRE((map[0] == 255 && map[1] == 255 && map[2] == 255));  // (0, 1) = inf: white
+  const std::vector<uint8_t> flat = scene::heatMap({3.0, 3.0, 3.0, 3.0}, 2, 2, 3.0, 3.0);
+  for (size_t k = 0; k < 4; ++k)
+    REQUIRE(std::equal(flat.begin() + 4 * k, flat.begin() + 4 * k + 4, lo));
 }

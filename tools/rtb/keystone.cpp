@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -17,6 +18,7 @@
 #include <projection/site.h>
 #include <reference/image.h>
 #include <scene/frame.h>
+#include <scene/heatmap.h>
 #include <scene/image_io.h>
 #include <scene/scene_file.h>
 #include <scene/virtual_projector.h>
@@ -28,132 +30,6 @@ using projection::dmat4;
 using projection::dvec2;
 using projection::dvec3;
 using projection::dvec4;
-
-// Dark blue (0) -> cyan -> yellow -> red (1).
-void ramp(double t, uint8_t* px) {
-  t = std::clamp(t, 0.0, 1.0);
-  const double r = std::clamp(3.0 * t - 1.0, 0.0, 1.0);
-  const double g = t < 2.0 / 3.0 ? std::clamp(3.0 * t, 0.0, 1.0) : 3.0 * (1.0 - t);
-  const double b = std::clamp(1.0 - 1.5 * t, 0.0, 1.0) * 0.8 + 0.2 * (1.0 - t);
-  px[0] = static_cast<uint8_t>(std::lround(255 * r));
-  px[1] = static_cast<uint8_t>(std::lround(255 * g));
-  px[2] = static_cast<uint8_t>(std::lround(255 * b));
-  px[3] = 255;
-}
-
-// A heat map of the landing error over the window, scaled to `scale` mm (top row first):
-// black where the projector cannot reach, magenta where K draws off its image.
-std::vector<uint8_t> errorMap(const dmat4& K, const projection::Viewing& v,
-                              const projection::ProjectorModel& p, int width, int height,
-                              double scale) {
-  std::vector<uint8_t> rgba(static_cast<size_t>(width) * height * 4, 0);
-  for (int j = 0; j < height; ++j)
-    for (int i = 0; i < width; ++i) {
-      const dvec2 q(-1.0 + 2.0 * (i + 0.5) / width, -1.0 + 2.0 * (j + 0.5) / height);
-      uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
-      px[3] = 255;
-      if (!p.ndcLighting(v.windowPoint(q)))
-        continue;
-      const projection::LandingPoint l = projection::landingOf(K, v, p, q);
-      if (!l.shown) {
-        px[0] = 255;
-        px[2] = 255;
-        continue;
-      }
-      ramp(l.errorMm / scale, px);
-    }
-  return rgba;
-}
-
-// A scalar field over the projector's pixels, as a heat map from its min to its max.
-struct Field {
-  int width = 0, height = 0;
-  std::vector<double> values; // rows bottom-up
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  void set(int i, int j, double x) {
-    values[static_cast<size_t>(j) * width + i] = x;
-    if (std::isfinite(x)) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-  }
-  std::vector<uint8_t> heatMap() const {
-    std::vector<uint8_t> rgba(static_cast<size_t>(width) * height * 4, 0);
-    for (int j = 0; j < height; ++j)
-      for (int i = 0; i < width; ++i) {
-        const double x = values[static_cast<size_t>(j) * width + i];
-        uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
-        px[3] = 255;
-        // A field constant up to rounding is drawn in one colour.
-        const bool constant = !(hi - lo > 1e-9 * std::max(1.0, std::abs(hi)));
-        if (std::isfinite(x))
-          ramp(constant ? 0.0 : (x - lo) / (hi - lo), px);
-        else
-          px[0] = px[1] = px[2] = 255; // no limit on that side: white
-      }
-    return rgba;
-  }
-};
-
-// The projector frame thrown onto the window, sampled at the centres of a width x height
-// grid over the window (scene::simulateWindow, channel by channel): what a camera at the
-// eye sees of the table (window NDC is what the eye sees, the orthoscopic property).
-reference::Image tableImage(const reference::Image& frame, const projection::Viewing& v,
-                            const projection::ProjectorModel& p, int width, int height) {
-  scene::GrayImage channel[3];
-  for (int c = 0; c < 3; ++c) {
-    channel[c].width = frame.width;
-    channel[c].height = frame.height;
-    channel[c].values.resize(frame.color.size());
-    for (size_t k = 0; k < frame.color.size(); ++k)
-      channel[c].values[k] = static_cast<float>((frame.color[k] >> (8 * c)) & 0xFF) / 255.0f;
-    channel[c] = scene::simulateWindow(channel[c], v, p, width, height);
-  }
-  reference::Image out(width, height);
-  auto byte = [](float x) {
-    return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f));
-  };
-  for (size_t k = 0; k < out.color.size(); ++k)
-    out.color[k] = raster::packRgba8(byte(channel[0].values[k]), byte(channel[1].values[k]),
-                                     byte(channel[2].values[k]), 255);
-  return out;
-}
-
-struct ImageDifference {
-  double mean = 0.0;     // mean absolute difference per channel, 0..255
-  double fraction = 0.0; // pixels where a channel differs by more than kOff
-  reference::Image map;  // the difference, brightened 4 x
-};
-constexpr int kOff = 24;
-
-ImageDifference difference(const reference::Image& a, const reference::Image& b) {
-  ImageDifference d;
-  d.map = reference::Image(a.width, a.height);
-  double sum = 0.0;
-  size_t off = 0;
-  for (size_t k = 0; k < a.color.size(); ++k) {
-    int worst = 0;
-    uint8_t ch[3];
-    for (int c = 0; c < 3; ++c) {
-      const int x = static_cast<int>((a.color[k] >> (8 * c)) & 0xFF);
-      const int y = static_cast<int>((b.color[k] >> (8 * c)) & 0xFF);
-      sum += std::abs(x - y);
-      worst = std::max(worst, std::abs(x - y));
-      ch[c] = static_cast<uint8_t>(std::min(255, 4 * std::abs(x - y)));
-    }
-    off += worst > kOff;
-    d.map.color[k] = raster::packRgba8(ch[0], ch[1], ch[2], 255);
-  }
-  d.mean = sum / (3.0 * static_cast<double>(a.color.size()));
-  d.fraction = static_cast<double>(off) / static_cast<double>(a.color.size());
-  return d;
-}
-
-// Where the eye at `eye` sees world point x on the window plane.
-dvec3 seenOnWindow(const projection::Viewing& v, const dvec3& eye, const dvec3& x) {
-  const double t = glm::dot(v.C - eye, v.n) / glm::dot(x - eye, v.n);
-  return eye + (x - eye) * t;
-}
 
 nlohmann::json number(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
@@ -305,7 +181,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     const double scale =
         std::max(projection::kLandingBoundMm, std::isfinite(land.maxMm) ? land.maxMm : 1e3);
     scene::writeRgba8(out.temp("landing_" + c.name + ".png"), winW, winH,
-                      errorMap(*c.K, v, p, winW, winH, scale));
+                      scene::landingErrorMap(*c.K, v, p, winW, winH, scale));
     if (c.name == result.checked) {
       checkedOk = ok;
       const projection::LandingPoint& w = land.worst;
@@ -334,56 +210,44 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
          {projection::ZRow::Paper, projection::ZRow::Normalised, projection::ZRow::NearExact}) {
       const std::string name(projection::toString(z));
       const dmat4 Kz = projection::withZRow(*checked.K, z, v, "matrix");
-      Field g, en, ef, range, bits;
-      for (Field* f : {&g, &en, &ef, &range, &bits}) {
-        f->width = res.x;
-        f->height = res.y;
-        f->values.assign(static_cast<size_t>(res.x) * res.y, 0.0);
-      }
-      size_t nonPositive = 0, clipping = 0;
-      for (int j = 0; j < res.y; ++j)
-        for (int i = 0; i < res.x; ++i) {
-          const auto a = projection::depthAt(Kz, v, p.pixelToNdc(dvec2(i + 0.5, j + 0.5)));
-          if (!a) {
-            ++nonPositive;
-            continue;
-          }
-          g.set(i, j, a->g);
-          en.set(i, j, a->effectiveNear);
-          ef.set(i, j, a->effectiveFar);
-          range.set(i, j, a->rangeUsed);
-          bits.set(i, j, -std::log2(a->rangeUsed));
-          clipping += a->clipsKept;
-        }
-      const bool ordering = projection::row(Kz, 2).z > 0.0 && nonPositive == 0;
+      const projection::DepthSweep sweep = projection::depthSweep(Kz, v, p);
+      const bool ordering = sweep.orderingKept;
+      const size_t clipping = sweep.clipping;
       nlohmann::ordered_json dz;
-      dz["w_positive"] = nonPositive == 0;
+      dz["w_positive"] = sweep.nonPositive == 0;
       dz["ordering_kept"] = ordering;
       dz["clips_kept_geometry"] = clipping > 0;
       dz["pixels_clipping"] = clipping;
-      dz["g"] = {number(g.lo), number(g.hi)};
-      dz["effective_near_m"] = {number(en.lo), number(en.hi)};
-      dz["effective_far_m"] = {number(ef.lo), number(ef.hi)};
-      dz["range_used"] = {number(range.lo), number(range.hi)};
-      dz["bits_lost"] = {number(bits.lo), number(bits.hi)};
+      auto span = [&](const projection::DepthSweep::Range& r) {
+        return nlohmann::ordered_json{number(r.lo), number(r.hi)};
+      };
+      dz["g"] = span(sweep.gRange);
+      dz["effective_near_m"] = span(sweep.nearRange);
+      dz["effective_far_m"] = span(sweep.farRange);
+      dz["range_used"] = span(sweep.rangeRange);
+      dz["bits_lost"] = span(sweep.bitsRange);
       nlohmann::ordered_json files;
-      for (auto [quantity, field] :
-           {std::pair{"w", &g}, {"near", &en}, {"far", &ef}, {"range", &range}, {"bits", &bits}}) {
+      for (const auto& [quantity, field, range] : {std::tuple{"w", &sweep.g, sweep.gRange},
+                                                   {"near", &sweep.effectiveNear, sweep.nearRange},
+                                                   {"far", &sweep.effectiveFar, sweep.farRange},
+                                                   {"range", &sweep.rangeUsed, sweep.rangeRange},
+                                                   {"bits", &sweep.bitsLost, sweep.bitsRange}}) {
         const std::string file = fmt::format("depth_{}_{}.png", name, quantity);
-        scene::writeRgba8(out.temp(file), res.x, res.y, field->heatMap());
+        scene::writeRgba8(out.temp(file), res.x, res.y,
+                          scene::heatMap(*field, res.x, res.y, range.lo, range.hi));
         files[quantity] = file;
       }
       dz["files"] = files;
       depth[name] = dz;
-      auto span = [](const Field& f, const char* spec) {
-        return fmt::format(fmt::runtime(spec), f.lo, f.hi);
+      auto text = [](const projection::DepthSweep::Range& r, const char* spec) {
+        return fmt::format(fmt::runtime(spec), r.lo, r.hi);
       };
-      lines += fmt::format("  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n", name,
-                           span(g, "{:.3f}..{:.3f}"), span(en, "{:.4f}..{:.4f}"),
-                           std::isfinite(ef.hi) ? span(ef, "{:.2f}..{:.2f}") : "inf",
-                           span(range, "{:.3f}..{:.3f}"), fmt::format("{:.2f}", bits.hi),
-                           ordering ? "kept" : "LOST",
-                           clipping ? fmt::format("{} px", clipping) : "none");
+      lines += fmt::format(
+          "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n", name,
+          text(sweep.gRange, "{:.3f}..{:.3f}"), text(sweep.nearRange, "{:.4f}..{:.4f}"),
+          std::isfinite(sweep.farRange.hi) ? text(sweep.farRange, "{:.2f}..{:.2f}") : "inf",
+          text(sweep.rangeRange, "{:.3f}..{:.3f}"), fmt::format("{:.2f}", sweep.bitsRange.hi),
+          ordering ? "kept" : "LOST", clipping ? fmt::format("{} px", clipping) : "none");
     }
   }
   report["depth"] = depth;
@@ -397,11 +261,16 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     shown.site.keystone.matrix = *checked.K;
     shown.site.clipFromWorld = *checked.K * v.clipFromView * v.viewFromWorld;
     const reference::Image frame = reference::renderOurs(shown);
-    const reference::Image table = tableImage(frame, v, p, winW, winH);
+    const reference::Image table = reference::tableImage(frame, v, p, winW, winH);
     scene::writeRgba8(out.temp("eye_table.png"), winW, winH, table.rgbaTopDown());
     lines += fmt::format("  what the eye sees (the default scene, {} triangles), table image vs a "
                          "direct rendering from the eye:\n",
                          shown.primitives());
+    std::vector<dvec3> points; // the scene's vertices in the world
+    for (const scene::FrameItem& it : shown.items)
+      if (!it.background)
+        for (const glm::vec3& pos : it.mesh->positions)
+          points.push_back(dvec3(it.worldFromObject * projection::dvec4(dvec3(pos), 1.0)));
     nlohmann::ordered_json eyes = nlohmann::ordered_json::array();
     const struct {
       const char* name;
@@ -413,22 +282,9 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
       s.keystone = projection::KeystoneMode::None;
       const scene::FrameSpec direct = scene::describeFrame(sc, s, winW, winH);
       const reference::Image img = reference::renderOurs(direct);
-      const ImageDifference diff = difference(table, img);
+      const reference::ImageDifference diff = reference::difference(table, img);
       // Parallax: how far apart on the window the two eyes see the scene's points.
-      double pMax = 0.0, pSum = 0.0;
-      size_t n = 0;
-      for (const scene::FrameItem& it : shown.items) {
-        if (it.background)
-          continue;
-        for (const glm::vec3& pos : it.mesh->positions) {
-          const dvec3 x = dvec3(it.worldFromObject * projection::dvec4(dvec3(pos), 1.0));
-          const double e =
-              1e3 * glm::length(seenOnWindow(v, v.VP, x) - seenOnWindow(v, s.viewing.eye, x));
-          pMax = std::max(pMax, e);
-          pSum += e;
-          ++n;
-        }
-      }
+      const projection::Parallax par = projection::parallaxOnWindow(v, v.VP, s.viewing.eye, points);
       const std::string file = fmt::format("eye_{}_direct.png", viewer.name);
       const std::string diffFile = fmt::format("eye_{}_diff.png", viewer.name);
       scene::writeRgba8(out.temp(file), winW, winH, img.rgbaTopDown());
@@ -437,13 +293,13 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
                       {"offset_m", viewer.offset},
                       {"mean_difference", diff.mean},
                       {"fraction_off", diff.fraction},
-                      {"parallax_max_mm", pMax},
-                      {"parallax_mean_mm", n ? pSum / static_cast<double>(n) : 0.0},
+                      {"parallax_max_mm", par.maxMm},
+                      {"parallax_mean_mm", par.meanMm},
                       {"files", {{"direct", file}, {"difference", diffFile}}}});
-      lines +=
-          fmt::format("  {:<14} {:>5.3f} m aside: mean difference {:5.2f}/255, {:5.2f} % of "
-                      "pixels off by > {}/255; parallax on the window max {:.1f} mm\n",
-                      viewer.name, viewer.offset, diff.mean, 100.0 * diff.fraction, kOff, pMax);
+      lines += fmt::format("  {:<14} {:>5.3f} m aside: mean difference {:5.2f}/255, {:5.2f} % of "
+                           "pixels off by > {}/255; parallax on the window max {:.1f} mm\n",
+                           viewer.name, viewer.offset, diff.mean, 100.0 * diff.fraction,
+                           reference::ImageDifference::kOff, par.maxMm);
     }
     report["eye"] = {{"table", "eye_table.png"}, {"viewers", eyes}};
   }

@@ -10,7 +10,10 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <projection/matrix.h>
 #include <projection/projector.h>
@@ -53,5 +56,28 @@ inline constexpr int kLandingColumns = 129, kLandingRows = 97;
 // landingOf over an n x m grid of window NDC covering [-1, 1]^2, edges included.
 LandingReport measureLanding(const dmat4& K, const Viewing& v, const ProjectorModel& p,
                              int columns = kLandingColumns, int rows = kLandingRows);
+
+// Depth under K at every pixel centre of the projector (rtb keystone's depth maps), per
+// quantity of DepthAt: values row by row from the bottom, 0 where w' <= 0; ranges over the
+// finite values only (an unbounded effective far is +infinity, left out of its range).
+struct DepthSweep {
+  struct Range {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  };
+  int width = 0, height = 0;
+  std::vector<double> g, effectiveNear, effectiveFar, rangeUsed, bitsLost; // bits: -log2(range)
+  Range gRange, nearRange, farRange, rangeRange, bitsRange;
+  size_t nonPositive = 0;    // pixels where w' <= 0
+  size_t clipping = 0;       // pixels where the frustum's near or far lands outside [-1, 1]
+  bool orderingKept = false; // K's z entry > 0 and w' > 0 at every pixel
+};
+DepthSweep depthSweep(const dmat4& K, const Viewing& v, const ProjectorModel& p);
+
+// How far apart on the window two eyes see the same points (parallax), in mm.
+struct Parallax {
+  double maxMm = 0.0, meanMm = 0.0;
+};
+Parallax parallaxOnWindow(const Viewing& v, const dvec3& eyeA, const dvec3& eyeB,
+                          std::span<const dvec3> points);
 
 } // namespace projection

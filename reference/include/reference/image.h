@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <projection/projector.h>
+#include <projection/viewing.h>
 #include <raster/draw.h>
 #include <raster/framebuffer.h>
 #include <raster/pipeline.h>
@@ -36,5 +38,21 @@ Image renderOurs(const scene::FrameSpec& frame, const raster::RasterOptions& opt
 // ones: the independence test draws a wrong matrix or plane this way).
 Image renderOurs(const scene::FrameSpec& frame, std::span<const raster::DrawCall> draws,
                  const raster::RasterOptions& options = {}, raster::FrameStats* stats = nullptr);
+
+// How two images of the same size differ, channel by channel (red, green, blue).
+struct ImageDifference {
+  double mean = 0.0;     // mean absolute difference per channel, 0..255
+  double fraction = 0.0; // of the pixels, those where a channel differs by more than kOff
+  Image map;             // the difference, brightened 4 x
+  static constexpr int kOff = 24;
+};
+ImageDifference difference(const Image& a, const Image& b);
+
+// The projector frame thrown onto the window by the physical projector p, sampled at the
+// centres of a width x height grid over the window (scene::simulateWindow, channel by
+// channel): what a camera at the eye sees of the table (window NDC is what the eye sees,
+// the orthoscopic property).
+Image tableImage(const Image& frame, const projection::Viewing& v,
+                 const projection::ProjectorModel& p, int width, int height);
 
 } // namespace reference
