@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -131,95 +133,228 @@ projection::Site siteFrom(const std::string& path) {
   return path.empty() ? projection::defaultSite() : projection::loadSite(path);
 }
 
+// More threads than cores when asked for: a Rasterizer leaves TBB's process-wide limit to
+// its caller (raster/pipeline.h). Holds for the caller's scope.
+std::optional<tbb::global_control> allowThreads(int threads) {
+  std::optional<tbb::global_control> parallelism;
+  if (threads > tbb::info::default_concurrency())
+    parallelism.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+  return parallelism;
+}
+
+// A sub-command: its options are added to the program, and run() gives the exit code.
+// Each keeps its option values in state of its own, shared with run().
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command addExplain(CLI::App& app) {
+  struct State {
+    std::string site;
+    bool json = false;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "explain", "Every quantity of section 3.1 and the final matrices, for a site");
+  cmd->add_option("--site", st->site,
+                  "Site file (TOML); default: the built-in sites/gustavianum.toml");
+  cmd->add_flag("--json", st->json, "Print JSON instead of the text worksheet");
+  return {cmd, [st] {
+            const projection::SiteProjection sp = projection::projectSite(siteFrom(st->site));
+            // Everything is computed before anything is written.
+            const std::string out =
+                st->json ? rtb::explainJson(sp).dump(2) + "\n" : rtb::explainText(sp);
+            std::fwrite(out.data(), 1, out.size(), stdout);
+            return 0;
+          }};
+}
+
+Command addRender(CLI::App& app) {
+  struct State {
+    rtb::RenderRequest request;
+    std::optional<FrameOptions> frame;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a mesh in a site with the rasteriser");
+  st->frame.emplace(cmd, st->request.frame,
+                    "Site file (TOML); default: the scene's, else the built-in "
+                    "sites/gustavianum.toml");
+  cmd->add_option("--out", st->request.outDir, "Output directory (default: out)");
+  return {cmd, [st] {
+            st->frame->finish();
+            const auto parallelism = allowThreads(st->request.frame.threads);
+            std::cout << rtb::runRender(st->request).summary << "\n";
+            return 0;
+          }};
+}
+
+Command addCrosscheck(CLI::App& app) {
+  struct State {
+    rtb::CrosscheckRequest request;
+    std::optional<FrameOptions> frame;
+    std::vector<std::string> against = {"embree", "gl"};
+    std::string driver = "llvmpipe";
+    CLI::Option* driverOption = nullptr;
+    bool json = false;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "crosscheck", "Render with ours, Embree and OpenGL and compare them (docs/crosscheck.md)");
+  st->frame.emplace(cmd, st->request.frame,
+                    "Site file (TOML); default: the scene's, else the built-in default");
+  cmd->add_option("--against", st->against, "Oracles, comma separated: embree, gl (default both)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"embree", "gl"}));
+  st->driverOption =
+      cmd->add_option("--gl-driver", st->driver,
+                      "Mesa driver for the gl oracle: llvmpipe (default) or softpipe")
+          ->check(CLI::IsMember({"llvmpipe", "softpipe"}, CLI::ignore_case));
+  cmd->add_option("--out", st->request.outDir, "Output directory (default: out/crosscheck)");
+  cmd->add_flag("--json", st->json, "Print crosscheck.json on standard output");
+  return {cmd, [st] {
+            st->frame->finish();
+            rtb::CrosscheckRequest& r = st->request;
+            auto has = [&](const char* name) {
+              return std::find(st->against.begin(), st->against.end(), name) != st->against.end();
+            };
+            r.embree = has("embree");
+            r.gl = has("gl");
+            r.glDriver = lower(st->driver) == "softpipe" ? reference::GlDriver::Softpipe
+                                                         : reference::GlDriver::Llvmpipe;
+            if (st->driverOption->count() > 0 && !r.gl)
+              throw UsageError("--gl-driver: only for the gl oracle, and --against leaves it out");
+            const auto parallelism = allowThreads(r.frame.threads);
+            const rtb::CrosscheckResult result = rtb::runCrosscheck(r);
+            std::cout << (st->json ? result.report.dump(2) : result.summary) << "\n";
+            return result.ok ? 0 : kExitFailed;
+          }};
+}
+
+Command addBench(CLI::App& app) {
+  struct State {
+    rtb::BenchRequest request;
+    bool quick = false, headline = false, full = false, noProgress = false;
+    std::string shard;
+  };
+  auto st = std::make_shared<State>();
+  rtb::BenchRequest& r = st->request;
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Benchmark sweeps: ours next to llvmpipe, softpipe and Embree (docs/benchmarks.md)");
+  CLI::Option* quick =
+      cmd->add_flag("--quick", st->quick, "The quick sweep (the default; under a minute)");
+  CLI::Option* headline =
+      cmd->add_flag("--headline", st->headline, "Only the headline: the paper's scene")
+          ->excludes(quick);
+  cmd->add_flag("--full", st->full, "The full sweep of docs/benchmarks.md")
+      ->excludes(quick)
+      ->excludes(headline);
+  cmd->add_option("--out", r.outDir, "Output directory (default: out/bench)");
+  cmd->add_option("--frames", r.frames, "Timed frames per configuration")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--warmup", r.warmup, "Warm-up frames per configuration")
+      ->check(CLI::Range(0, 100));
+  cmd->add_option("--lead-in", r.leadIn,
+                  "Untimed frames right before each timed frame (default 1; 0: timed frames "
+                  "start after the pause, their threads asleep)")
+      ->check(CLI::Range(0, 100));
+  cmd->add_option("--max-triangles", r.maxTriangles, "Cap every triangle budget (small runs)")
+      ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
+  cmd->add_option("--shard", st->shard, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
+  cmd->add_flag("--no-progress", st->noProgress, "No progress bar");
+  return {cmd, [st] {
+            rtb::BenchRequest& req = st->request;
+            req.sweep = st->full ? "full" : st->headline ? "headline" : "quick";
+            if (!st->shard.empty()) {
+              const auto in = parsePair(st->shard, '/', 0, kMaxShards);
+              if (!in || in->second < 1 || in->first >= in->second)
+                throw UsageError(
+                    fmt::format("--shard {}: expected i/n with 0 <= i < n <= {}, such as 0/4",
+                                projection::quote(st->shard), kMaxShards));
+              req.shardIndex = static_cast<int>(in->first);
+              req.shardCount = static_cast<int>(in->second);
+            }
+            req.progress = !st->noProgress;
+            std::cout << rtb::runBench(req) << "\n";
+            return 0;
+          }};
+}
+
+Command addKeystone(CLI::App& app) {
+  struct State {
+    rtb::KeystoneRequest request;
+    bool json = false;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "keystone",
+      "Check where the projector lands the image, per keystone mode (docs/keystone.md)");
+  cmd->add_option("--site", st->request.site, "Site file (TOML); default: the built-in one");
+  cmd->add_option("--matrix", st->request.matrix,
+                  "Your own keystone matrix to check: JSON {\"matrix\": [4 rows of 4]}");
+  cmd->add_option("--out", st->request.outDir, "Output directory (default: out/keystone)");
+  cmd->add_flag("--json", st->json, "Print keystone.json on standard output");
+  return {cmd, [st] {
+            const rtb::KeystoneResult r = rtb::runKeystone(st->request);
+            std::cout << (st->json ? r.report.dump(2) : r.summary) << "\n";
+            return r.ok ? 0 : kExitFailed;
+          }};
+}
+
+Command addTexture(CLI::App& app) {
+  struct State {
+    std::string out = "linen.png";
+    int size = 256;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd =
+      app.add_subcommand("texture", "Write the linen's woven texture as an image (OpenImageIO)");
+  cmd->add_option("--out", st->out, "Image file (default: linen.png)");
+  cmd->add_option("--size", st->size, "Width and height, a power of two (default 256)")
+      ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048}));
+  return {cmd, [st] {
+            const int n = st->size;
+            const std::vector<uint32_t> t = scene::wovenTexture(n);
+            std::vector<uint8_t> rgba(t.size() * 4);
+            for (int y = 0; y < n; ++y) // rows bottom-up in memory, top-down in files
+              for (int x = 0; x < n; ++x)
+                for (int k = 0; k < 4; ++k)
+                  rgba[(static_cast<size_t>(n - 1 - y) * n + x) * 4 + k] =
+                      static_cast<uint8_t>(t[static_cast<size_t>(y) * n + x] >> (8 * k));
+            try {
+              scene::writeRgba8(st->out, n, n, rgba);
+            } catch (const std::exception& e) {
+              throw UsageError(e.what());
+            }
+            std::cout << "rtb texture: wrote " << st->out << "\n";
+            return 0;
+          }};
+}
+
+// Runs a command, turning what it throws into the exit codes of the header.
+int runReporting(const Command& c) {
+  try {
+    return c.run();
+  } catch (const projection::InputError& e) {
+    report("rtb: ", e.what());
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    report("rtb: ", e.what());
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    // Not the input: an oracle or the machine (no EGL device, Embree failing).
+    report("rtb " + c.app->get_name() + ": ", e.what());
+    return kExitFailed;
+  }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
-
-  std::string sitePath;
-  bool asJson = false;
-  CLI::App* explain = app.add_subcommand(
-      "explain", "Every quantity of section 3.1 and the final matrices, for a site");
-  explain->add_option("--site", sitePath,
-                      "Site file (TOML); default: the built-in sites/gustavianum.toml");
-  explain->add_flag("--json", asJson, "Print JSON instead of the text worksheet");
-
-  rtb::RenderRequest render;
-  CLI::App* renderCmd = app.add_subcommand("render", "Render a mesh in a site with the rasteriser");
-  FrameOptions renderFrame(renderCmd, render.frame,
-                           "Site file (TOML); default: the scene's, else the built-in "
-                           "sites/gustavianum.toml");
-  renderCmd->add_option("--out", render.outDir, "Output directory (default: out)");
-
-  rtb::CrosscheckRequest cross;
-  std::vector<std::string> against = {"embree", "gl"};
-  bool crossJson = false;
-  CLI::App* crossCmd = app.add_subcommand(
-      "crosscheck", "Render with ours, Embree and OpenGL and compare them (docs/crosscheck.md)");
-  FrameOptions crossFrame(crossCmd, cross.frame,
-                          "Site file (TOML); default: the scene's, else the built-in default");
-  crossCmd->add_option("--against", against, "Oracles, comma separated: embree, gl (default both)")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"embree", "gl"}));
-  std::string driver = "llvmpipe";
-  CLI::Option* driverOpt =
-      crossCmd
-          ->add_option("--gl-driver", driver,
-                       "Mesa driver for the gl oracle: llvmpipe (default) or softpipe")
-          ->check(CLI::IsMember({"llvmpipe", "softpipe"}, CLI::ignore_case));
-  crossCmd->add_option("--out", cross.outDir, "Output directory (default: out/crosscheck)");
-  crossCmd->add_flag("--json", crossJson, "Print crosscheck.json on standard output");
-
-  rtb::BenchRequest benchReq;
-  bool quick = false, headlineOnly = false, full = false, noProgress = false;
-  std::string shardText;
-  CLI::App* benchCmd = app.add_subcommand(
-      "bench", "Benchmark sweeps: ours next to llvmpipe, softpipe and Embree (docs/benchmarks.md)");
-  CLI::Option* quickOpt =
-      benchCmd->add_flag("--quick", quick, "The quick sweep (the default; under a minute)");
-  CLI::Option* headlineOpt =
-      benchCmd->add_flag("--headline", headlineOnly, "Only the headline: the paper's scene")
-          ->excludes(quickOpt);
-  benchCmd->add_flag("--full", full, "The full sweep of docs/benchmarks.md")
-      ->excludes(quickOpt)
-      ->excludes(headlineOpt);
-  benchCmd->add_option("--out", benchReq.outDir, "Output directory (default: out/bench)");
-  benchCmd->add_option("--frames", benchReq.frames, "Timed frames per configuration")
-      ->check(CLI::Range(1, 1000));
-  benchCmd->add_option("--warmup", benchReq.warmup, "Warm-up frames per configuration")
-      ->check(CLI::Range(0, 100));
-  benchCmd
-      ->add_option("--lead-in", benchReq.leadIn,
-                   "Untimed frames right before each timed frame (default 1; 0: timed frames "
-                   "start after the pause, their threads asleep)")
-      ->check(CLI::Range(0, 100));
-  benchCmd
-      ->add_option("--max-triangles", benchReq.maxTriangles,
-                   "Cap every triangle budget (small runs)")
-      ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
-  benchCmd->add_option("--shard", shardText, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
-  benchCmd->add_flag("--no-progress", noProgress, "No progress bar");
-
-  rtb::KeystoneRequest keystone;
-  bool keystoneJson = false;
-  CLI::App* keystoneCmd = app.add_subcommand(
-      "keystone",
-      "Check where the projector lands the image, per keystone mode (docs/keystone.md)");
-  keystoneCmd->add_option("--site", keystone.site, "Site file (TOML); default: the built-in one");
-  keystoneCmd->add_option("--matrix", keystone.matrix,
-                          "Your own keystone matrix to check: JSON {\"matrix\": [4 rows of 4]}");
-  keystoneCmd->add_option("--out", keystone.outDir, "Output directory (default: out/keystone)");
-  keystoneCmd->add_flag("--json", keystoneJson, "Print keystone.json on standard output");
-
-  std::string textureOut = "linen.png";
-  int textureSize = 256;
-  CLI::App* textureCmd =
-      app.add_subcommand("texture", "Write the linen's woven texture as an image (OpenImageIO)");
-  textureCmd->add_option("--out", textureOut, "Image file (default: linen.png)");
-  textureCmd->add_option("--size", textureSize, "Width and height, a power of two (default 256)")
-      ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048}));
-
+  const Command commands[] = {addExplain(app), addRender(app),   addCrosscheck(app),
+                              addBench(app),   addKeystone(app), addTexture(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -230,84 +365,8 @@ int main(int argc, char** argv) {
     report("rtb: ", std::string(e.what()) + " (see rtb --help)");
     return kExitBadInput;
   }
-
-  // More threads than cores when asked for (a Rasterizer leaves TBB's process-wide limit
-  // to its caller).
-  const int threads = std::max(render.frame.threads, cross.frame.threads);
-  std::optional<tbb::global_control> parallelism;
-  if (threads > tbb::info::default_concurrency())
-    parallelism.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-
-  try {
-    if (renderCmd->parsed()) {
-      renderFrame.finish();
-      const rtb::RenderResult r = rtb::runRender(render);
-      std::cout << r.summary << "\n";
-    }
-    if (crossCmd->parsed()) {
-      crossFrame.finish();
-      cross.embree = std::find(against.begin(), against.end(), "embree") != against.end();
-      cross.gl = std::find(against.begin(), against.end(), "gl") != against.end();
-      cross.glDriver = lower(driver) == "softpipe" ? reference::GlDriver::Softpipe
-                                                   : reference::GlDriver::Llvmpipe;
-      if (driverOpt->count() > 0 && !cross.gl)
-        throw UsageError("--gl-driver: only for the gl oracle, and --against leaves it out");
-      const rtb::CrosscheckResult r = rtb::runCrosscheck(cross);
-      std::cout << (crossJson ? r.report.dump(2) : r.summary) << "\n";
-      if (!r.ok)
-        return kExitFailed;
-    }
-    if (keystoneCmd->parsed()) {
-      const rtb::KeystoneResult r = rtb::runKeystone(keystone);
-      std::cout << (keystoneJson ? r.report.dump(2) : r.summary) << "\n";
-      if (!r.ok)
-        return kExitFailed;
-    }
-    if (benchCmd->parsed()) {
-      benchReq.sweep = full ? "full" : headlineOnly ? "headline" : "quick";
-      if (!shardText.empty()) {
-        const auto in = parsePair(shardText, '/', 0, kMaxShards);
-        if (!in || in->second < 1 || in->first >= in->second)
-          throw UsageError(
-              fmt::format("--shard {}: expected i/n with 0 <= i < n <= {}, such as 0/4",
-                          projection::quote(shardText), kMaxShards));
-        benchReq.shardIndex = static_cast<int>(in->first);
-        benchReq.shardCount = static_cast<int>(in->second);
-      }
-      benchReq.progress = !noProgress;
-      std::cout << rtb::runBench(benchReq) << "\n";
-    }
-    if (textureCmd->parsed()) {
-      const std::vector<uint32_t> t = scene::wovenTexture(textureSize);
-      std::vector<uint8_t> rgba(t.size() * 4);
-      for (int y = 0; y < textureSize; ++y) // rows bottom-up in memory, top-down in files
-        for (int x = 0; x < textureSize; ++x)
-          for (int k = 0; k < 4; ++k)
-            rgba[(static_cast<size_t>(textureSize - 1 - y) * textureSize + x) * 4 + k] =
-                static_cast<uint8_t>(t[static_cast<size_t>(y) * textureSize + x] >> (8 * k));
-      try {
-        scene::writeRgba8(textureOut, textureSize, textureSize, rgba);
-      } catch (const std::exception& e) {
-        throw UsageError(e.what());
-      }
-      std::cout << "rtb texture: wrote " << textureOut << "\n";
-    }
-    if (explain->parsed()) {
-      const projection::SiteProjection sp = projection::projectSite(siteFrom(sitePath));
-      // Everything is computed before anything is written.
-      const std::string out = asJson ? rtb::explainJson(sp).dump(2) + "\n" : rtb::explainText(sp);
-      std::fwrite(out.data(), 1, out.size(), stdout);
-    }
-  } catch (const projection::InputError& e) {
-    report("rtb: ", e.what());
-    return kExitBadInput;
-  } catch (const UsageError& e) {
-    report("rtb: ", e.what());
-    return kExitBadInput;
-  } catch (const std::runtime_error& e) {
-    // Not the input: an oracle or the machine (no EGL device, Embree failing).
-    report("rtb " + app.get_subcommands().front()->get_name() + ": ", e.what());
-    return kExitFailed;
-  }
+  for (const Command& c : commands)
+    if (c.app->parsed())
+      return runReporting(c);
   return 0;
 }
