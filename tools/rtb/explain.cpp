@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <rtb/explain.h>
+#include <rtb/json.h>
 
 #include <projection/errors.h>
 
@@ -20,22 +21,17 @@ std::string vec(const dvec2& v) {
 }
 
 ordered_json json(const dvec3& v) {
-  return ordered_json::array({v.x, v.y, v.z});
+  return rtb::jsonVec(v);
 }
 ordered_json json(const dvec2& v) {
-  return ordered_json::array({v.x, v.y});
+  return rtb::jsonVec(v);
 }
 ordered_json json(const dmat4& m) {
-  ordered_json rows = ordered_json::array();
-  for (int r = 0; r < 4; ++r) {
-    const dvec4 v = row(m, r);
-    rows.push_back(ordered_json::array({v.x, v.y, v.z, v.w}));
-  }
-  return rows;
+  return rtb::jsonRows(m);
 }
 // Infinity is not JSON; an unbounded distance is written as null.
 ordered_json jsonDistance(double d) {
-  return std::isfinite(d) ? ordered_json(d) : ordered_json();
+  return rtb::jsonNumber(d);
 }
 
 // One worksheet line: "  name = equation ........ value".

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <rtb/json.h>
 #include <rtb/keystone.h>
 #include <rtb/outputs.h>
 
@@ -30,10 +31,6 @@ using projection::dmat4;
 using projection::dvec2;
 using projection::dvec3;
 using projection::dvec4;
-
-nlohmann::json number(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-}
 
 std::string mm(double x) {
   return std::isfinite(x) ? fmt::format("{:.3f}", x) : "inf";
@@ -141,18 +138,18 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
                         dots.maxPx <= projection::kLandingBoundPx;
     const bool ok = land.withinBound() && dotsOk;
 
-    m["max_mm"] = number(land.maxMm);
-    m["mean_mm"] = number(land.meanMm);
-    m["max_px"] = number(land.maxPx);
-    m["mean_px"] = number(land.meanPx);
+    m["max_mm"] = jsonNumber(land.maxMm);
+    m["mean_mm"] = jsonNumber(land.meanMm);
+    m["max_px"] = jsonNumber(land.maxPx);
+    m["mean_px"] = jsonNumber(land.meanPx);
     m["within_bound"] = ok;
     m["samples"] = land.samples;
     m["lost"] = land.lost;
     m["unlit"] = land.unlit;
     m["worst"] = {{"window_ndc", {land.worst.q.x, land.worst.q.y}},
                   {"point", {land.worst.target.x, land.worst.target.y, land.worst.target.z}},
-                  {"error_mm", number(land.worst.errorMm)},
-                  {"error_px", number(land.worst.errorPx)},
+                  {"error_mm", jsonNumber(land.worst.errorMm)},
+                  {"error_px", jsonNumber(land.worst.errorPx)},
                   {"shown", land.worst.shown}};
     m["dots"] = {{"max_mm", dots.maxMm},
                  {"mean_mm", dots.meanMm},
@@ -219,7 +216,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
       dz["clips_kept_geometry"] = clipping > 0;
       dz["pixels_clipping"] = clipping;
       auto span = [&](const projection::DepthSweep::Range& r) {
-        return nlohmann::ordered_json{number(r.lo), number(r.hi)};
+        return nlohmann::ordered_json{jsonNumber(r.lo), jsonNumber(r.hi)};
       };
       dz["g"] = span(sweep.gRange);
       dz["effective_near_m"] = span(sweep.nearRange);

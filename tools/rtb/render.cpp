@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <rtb/json.h>
 #include <rtb/outputs.h>
 #include <rtb/render.h>
 
@@ -22,13 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-
-ordered_json rows(const glm::dmat4& m) {
-  ordered_json j = ordered_json::array();
-  for (int r = 0; r < 4; ++r)
-    j.push_back({m[0][r], m[1][r], m[2][r], m[3][r]});
-  return j;
-}
 
 } // namespace
 
@@ -64,8 +58,8 @@ RenderResult runRender(const RenderRequest& req) {
     const uint64_t n = it.mesh->triangles();
     meshesJson.push_back({{"name", it.name},
                           {"primitive_ids", {it.primitiveBase, it.primitiveBase + n - 1}},
-                          {"world_from_object", rows(it.worldFromObject)},
-                          {"clip_from_object", rows(d.clipFromObject)}});
+                          {"world_from_object", jsonRows(it.worldFromObject)},
+                          {"clip_from_object", jsonRows(d.clipFromObject)}});
   }
 
   raster::Framebuffer fb(width, height);
