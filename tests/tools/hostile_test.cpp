@@ -3,6 +3,8 @@
 // at fault, nothing on standard output and nothing written. Each family here once crashed,
 // hung, ran without bound or gave a wrong verdict.
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -12,8 +14,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <rtb/explain.h>
+#include <rtb/outputs.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <projection/errors.h>
 #include <projection/landing.h>
@@ -329,4 +334,28 @@ TEST_CASE("hostile: rtb keystone and crosscheck on accepted edge sites stay with
     }
     ++runs;
   }
+}
+
+TEST_CASE("hostile: a run stopped by a signal leaves no temporary files", "[tools][hostile]") {
+  Scratch s;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    const fs::path dir = s.dir / "made" / fmt::format("by{}", sig);
+    const pid_t child = ::fork();
+    REQUIRE(child >= 0);
+    if (child == 0) { // a run that has written part of its outputs when it is stopped
+      rtb::Outputs out(dir);
+      std::FILE* f = std::fopen(out.temp("color.png").c_str(), "w");
+      std::fputs("partial", f);
+      std::fclose(f);
+      out.temp("depth.exr"); // named, not yet written
+      std::raise(sig);
+      std::_Exit(0); // not reached: the signal ends the process
+    }
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    CHECK(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == sig);
+    CHECK_FALSE(fs::exists(dir)); // the temporary file and the directories made for it
+  }
+  CHECK_FALSE(fs::exists(s.dir / "made"));
 }
