@@ -1,4 +1,4 @@
-// resolve: from the block-swizzled framebuffer to linear images, top row first.
+// resolve: from the block-swizzled framebuffer to linear images, rows bottom-up.
 #include <raster/resolve.h>
 
 namespace raster {
@@ -8,8 +8,7 @@ template <class T, class Out, class Put>
 std::vector<Out> resolve(const Framebuffer& fb, const T* data, size_t perPixel, Put put) {
   std::vector<Out> out(static_cast<size_t>(fb.width()) * fb.height() * perPixel);
   for (int y = 0; y < fb.height(); ++y) {
-    const size_t row =
-        static_cast<size_t>(fb.height() - 1 - y) * fb.width(); // flip: files are top-down
+    const size_t row = static_cast<size_t>(y) * fb.width();
     for (int x = 0; x < fb.width(); ++x)
       put(&out[(row + x) * perPixel], data[fb.index(x, y)]);
   }

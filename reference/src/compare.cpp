@@ -136,7 +136,7 @@ std::vector<uint8_t> diffImage(const Coverage& cov, const Image& ours, const Ima
             (int(c & 0xFF) * 3 + int((c >> 8) & 0xFF) * 6 + int((c >> 16) & 0xFF)) / 10;
         rgb[0] = rgb[1] = rgb[2] = static_cast<uint8_t>(luma / 3);
       }
-      uint8_t* o = &out[(static_cast<size_t>(H - 1 - y) * W + x) * 4];
+      uint8_t* o = &out[i * 4];
       o[0] = rgb[0], o[1] = rgb[1], o[2] = rgb[2], o[3] = 255;
     }
   return out;

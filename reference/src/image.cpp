@@ -14,12 +14,12 @@ Image::Image(int w, int h)
       depth(static_cast<size_t>(w) * h, 1.0f),
       prim(static_cast<size_t>(w) * h, raster::kNoPrimitive) {}
 
-std::vector<uint8_t> Image::rgbaTopDown() const {
+std::vector<uint8_t> Image::rgba() const {
   std::vector<uint8_t> out(color.size() * 4);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const uint32_t c = color[index(x, y)];
-      uint8_t* o = &out[(static_cast<size_t>(height - 1 - y) * width + x) * 4];
+      uint8_t* o = &out[index(x, y) * 4];
       for (int k = 0; k < 4; ++k)
         o[k] = static_cast<uint8_t>(c >> (8 * k));
     }

@@ -24,7 +24,7 @@ std::vector<uint8_t> heatMap(const std::vector<double>& values, int width, int h
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const double x = values[static_cast<size_t>(j) * width + i];
-      uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
+      uint8_t* px = &rgba[(static_cast<size_t>(j) * width + i) * 4];
       px[3] = 255;
       if (std::isfinite(x))
         rampColour(constant ? 0.0 : (x - lo) / (hi - lo), px);
@@ -41,7 +41,7 @@ std::vector<uint8_t> landingErrorMap(const projection::dmat4& K, const projectio
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const projection::dvec2 q(-1.0 + 2.0 * (i + 0.5) / width, -1.0 + 2.0 * (j + 0.5) / height);
-      uint8_t* px = &rgba[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
+      uint8_t* px = &rgba[(static_cast<size_t>(j) * width + i) * 4];
       px[3] = 255;
       if (!p.ndcLighting(v.windowPoint(q)))
         continue;

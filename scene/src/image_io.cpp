@@ -14,7 +14,12 @@ void write(const std::string& path, int width, int height, int channels, OIIO::T
   if (!out)
     throw std::runtime_error(path + ": cannot create image writer (" + OIIO::geterror() + ")");
   OIIO::ImageSpec spec(width, height, channels, type);
-  if (!out->open(path, spec) || !out->write_image(type, pixels) || !out->close())
+  // Rows bottom-up in memory, top-down in the file: from the last row, a negative stride.
+  const auto rowBytes =
+      static_cast<OIIO::stride_t>(width) * channels * static_cast<OIIO::stride_t>(type.size());
+  const char* top = static_cast<const char*>(pixels) + (height - 1) * rowBytes;
+  if (!out->open(path, spec) ||
+      !out->write_image(type, top, OIIO::AutoStride, -rowBytes, OIIO::AutoStride) || !out->close())
     throw std::runtime_error(path + ": cannot write image (" + out->geterror() + ")");
 }
 

@@ -60,7 +60,7 @@ std::vector<uint8_t> GrayImage::toRgba8() const {
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
       const float v = std::clamp(at(i, j), 0.0f, 1.0f);
-      uint8_t* px = &out[(static_cast<size_t>(height - 1 - j) * width + i) * 4];
+      uint8_t* px = &out[(static_cast<size_t>(j) * width + i) * 4];
       px[0] = px[1] = px[2] = static_cast<uint8_t>(std::lround(v * 255.0f));
       px[3] = 255;
     }
@@ -115,7 +115,7 @@ GrayImage renderFrame(const Mesh& mesh, const dmat4& clipFromWorld, glm::ivec2 r
   raster::Framebuffer fb(resolution.x * f, resolution.y * f);
   raster::Rasterizer r;
   r.draw(fb, std::span<const raster::DrawCall>(&d, 1), raster::ClearValues{});
-  const std::vector<uint8_t> rgba = raster::resolveColor(fb); // top row first
+  const std::vector<uint8_t> rgba = raster::resolveColor(fb); // rows bottom-up, as g
   GrayImage g;
   g.width = resolution.x;
   g.height = resolution.y;
@@ -125,7 +125,7 @@ GrayImage renderFrame(const Mesh& mesh, const dmat4& clipFromWorld, glm::ivec2 r
     for (int i = 0; i < g.width; ++i) {
       int sum = 0;
       for (int b = 0; b < f; ++b) {
-        const size_t fineRow = static_cast<size_t>(fb.height() - 1 - (j * f + b)); // top-down
+        const size_t fineRow = static_cast<size_t>(j * f + b);
         for (int a = 0; a < f; ++a)
           sum += rgba[(fineRow * fineWidth + static_cast<size_t>(i * f + a)) * 4];
       }

@@ -349,12 +349,11 @@ TEST_CASE("image difference and the heat maps rtb keystone writes", "[reference]
   REQUIRE((lo[0] == 0 && lo[2] == 255));               // blue
   REQUIRE((hi[0] == 255 && hi[1] == 0 && hi[2] == 0)); // red
   const std::vector<double> field = {1.0, 2.0, std::numeric_limits<double>::infinity(), 2.0};
-  const std::vector<uint8_t> map = scene::heatMap(field, 2, 2, 1.0, 2.0); // rows bottom-up in
-  REQUIRE(map.size() == 16);
-  REQUIRE(
-      std::equal(map.begin() + 8, map.begin() + 12, lo)); // (0, 0) = 1: the bottom row, out last
-  REQUIRE(std::equal(map.begin() + 12, map.begin() + 16, hi)); // (1, 0) = 2: red
-  REQUIRE((map[0] == 255 && map[1] == 255 && map[2] == 255));  // (0, 1) = inf: white
+  const std::vector<uint8_t> map = scene::heatMap(field, 2, 2, 1.0, 2.0);
+  REQUIRE(map.size() == 16);                                   // rows bottom-up out too
+  REQUIRE(std::equal(map.begin(), map.begin() + 4, lo));       // (0, 0) = 1: blue
+  REQUIRE(std::equal(map.begin() + 4, map.begin() + 8, hi));   // (1, 0) = 2: red
+  REQUIRE((map[8] == 255 && map[9] == 255 && map[10] == 255)); // (0, 1) = inf: white
   const std::vector<uint8_t> flat = scene::heatMap({3.0, 3.0, 3.0, 3.0}, 2, 2, 3.0, 3.0);
   for (size_t k = 0; k < 4; ++k)
     REQUIRE(std::equal(flat.begin() + 4 * k, flat.begin() + 4 * k + 4, lo));

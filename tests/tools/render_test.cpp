@@ -10,6 +10,7 @@
 
 #include <projection/site.h>
 #include <raster/isa.h>
+#include <scene/phantom.h>
 
 #include "test_util.h"
 
@@ -124,4 +125,14 @@ TEST_CASE("rtb render --triangles and rtb texture", "[tools][render]") {
   REQUIRE(in->spec().width == 64);
   REQUIRE(in->spec().nchannels == 4);
   REQUIRE(rtb("texture --size 100").exitCode == 2);
+  // Image files are top-down, the testbed's buffers bottom-up: the file's first row is the
+  // texture's last (the writers of scene/image_io.h flip, once).
+  std::vector<uint8_t> file(64 * 64 * 4);
+  REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, file.data()));
+  const std::vector<uint32_t> texels = scene::wovenTexture(64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      for (int k = 0; k < 4; ++k)
+        REQUIRE(file[(size_t(63 - y) * 64 + x) * 4 + k] ==
+                uint8_t(texels[size_t(y) * 64 + x] >> (8 * k)));
 }

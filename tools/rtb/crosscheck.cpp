@@ -128,10 +128,9 @@ CrosscheckResult runCrosscheck(const CrosscheckRequest& req) {
   CrosscheckResult r = crosscheck(frame, req);
   Outputs out(req.outDir);
   try {
-    scene::writeRgba8(out.temp("ours.png"), frame.width, frame.height, r.ours.rgbaTopDown());
+    scene::writeRgba8(out.temp("ours.png"), frame.width, frame.height, r.ours.rgba());
     for (const OracleResult& o : r.oracles) {
-      scene::writeRgba8(out.temp(o.name + ".png"), frame.width, frame.height,
-                        o.image.rgbaTopDown());
+      scene::writeRgba8(out.temp(o.name + ".png"), frame.width, frame.height, o.image.rgba());
       scene::writeRgba8(out.temp("diff_" + o.name + ".png"), frame.width, frame.height,
                         reference::diffImage(r.coverage, r.ours, o.image, frame, o.snapping));
     }

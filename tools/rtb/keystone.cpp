@@ -259,7 +259,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     shown.site.clipFromWorld = *checked.K * v.clipFromView * v.viewFromWorld;
     const reference::Image frame = reference::renderOurs(shown);
     const reference::Image table = reference::tableImage(frame, v, p, winW, winH);
-    scene::writeRgba8(out.temp("eye_table.png"), winW, winH, table.rgbaTopDown());
+    scene::writeRgba8(out.temp("eye_table.png"), winW, winH, table.rgba());
     lines += fmt::format("  what the eye sees (the default scene, {} triangles), table image vs a "
                          "direct rendering from the eye:\n",
                          shown.primitives());
@@ -284,8 +284,8 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
       const projection::Parallax par = projection::parallaxOnWindow(v, v.VP, s.viewing.eye, points);
       const std::string file = fmt::format("eye_{}_direct.png", viewer.name);
       const std::string diffFile = fmt::format("eye_{}_diff.png", viewer.name);
-      scene::writeRgba8(out.temp(file), winW, winH, img.rgbaTopDown());
-      scene::writeRgba8(out.temp(diffFile), winW, winH, diff.map.rgbaTopDown());
+      scene::writeRgba8(out.temp(file), winW, winH, img.rgba());
+      scene::writeRgba8(out.temp(diffFile), winW, winH, diff.map.rgba());
       eyes.push_back({{"viewer", viewer.name},
                       {"offset_m", viewer.offset},
                       {"mean_difference", diff.mean},

@@ -316,11 +316,9 @@ Command addTexture(CLI::App& app) {
             const int n = st->size;
             const std::vector<uint32_t> t = scene::wovenTexture(n);
             std::vector<uint8_t> rgba(t.size() * 4);
-            for (int y = 0; y < n; ++y) // rows bottom-up in memory, top-down in files
-              for (int x = 0; x < n; ++x)
-                for (int k = 0; k < 4; ++k)
-                  rgba[(static_cast<size_t>(n - 1 - y) * n + x) * 4 + k] =
-                      static_cast<uint8_t>(t[static_cast<size_t>(y) * n + x] >> (8 * k));
+            for (size_t i = 0; i < t.size(); ++i) // rows bottom-up, as image_io takes them
+              for (int k = 0; k < 4; ++k)
+                rgba[i * 4 + k] = static_cast<uint8_t>(t[i] >> (8 * k));
             try {
               scene::writeRgba8(st->out, n, n, rgba);
             } catch (const std::exception& e) {

@@ -1,4 +1,5 @@
-// resolve: the framebuffer as linear images, rows top-down (as image files are).
+// resolve: the framebuffer as linear images, row by row from the bottom (GL window
+// coordinates, as the framebuffer; scene/image_io.h flips them once for image files).
 #pragma once
 
 #include <cstdint>
@@ -8,11 +9,11 @@
 
 namespace raster {
 
-// width * height * 4 bytes, RGBA, first row = top of the image.
+// width * height * 4 bytes, RGBA, first row = bottom of the image.
 std::vector<uint8_t> resolveColor(const Framebuffer& fb);
-// width * height window depths, first row = top.
+// width * height window depths, first row = bottom.
 std::vector<float> resolveDepth(const Framebuffer& fb);
-// width * height primitive ids, first row = top.
+// width * height primitive ids, first row = bottom.
 std::vector<uint32_t> resolvePrimitive(const Framebuffer& fb);
 
 } // namespace raster

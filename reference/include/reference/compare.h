@@ -86,7 +86,7 @@ inline constexpr double kTexturedShareOver8 = 0.02;
 Comparison compare(const scene::FrameSpec& frame, const Coverage& coverage, const Image& ours,
                    const Image& oracle, int snapping);
 
-// The diff picture (top-down RGBA): agreeing pixels as a dimmed grey of ours, PARTIAL in
+// The diff picture (RGBA, rows bottom-up): agreeing pixels as a dimmed grey of ours, PARTIAL in
 // mid grey, FULL/NONE mismatches in red, depth over its bound in yellow, untextured colour
 // above 2/255 in magenta, textured colour above 8/255 (counted against its budget) in cyan.
 std::vector<uint8_t> diffImage(const Coverage& coverage, const Image& ours, const Image& oracle,

@@ -27,8 +27,8 @@ struct Image {
   Image() = default;
   Image(int w, int h);
   size_t index(int x, int y) const { return static_cast<size_t>(y) * width + x; }
-  // Rows top-down, RGBA bytes: for image files.
-  std::vector<uint8_t> rgbaTopDown() const;
+  // RGBA bytes, rows bottom-up as the image (scene/image_io.h writes them).
+  std::vector<uint8_t> rgba() const;
 };
 
 // Our rasteriser's image of the frame.

@@ -1,6 +1,6 @@
 // Heat maps: scalar fields and landing errors as pictures (rtb keystone writes them).
-// Colours run dark blue (0) -> cyan -> yellow -> red (1). Fields come in rows bottom-up
-// (GL window coordinates); the pictures go out top row first, RGBA8, for image files.
+// Colours run dark blue (0) -> cyan -> yellow -> red (1). Fields and pictures (RGBA8) are
+// rows bottom-up (GL window coordinates), as scene/image_io.h writes them.
 #pragma once
 
 #include <cstdint>

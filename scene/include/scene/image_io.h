@@ -1,4 +1,6 @@
-// Writing images with OpenImageIO. Pixels are given top row first, as files store them.
+// Writing images with OpenImageIO. Pixels are given as every buffer of the testbed holds
+// them, rows bottom-up (GL window coordinates: the first row is the bottom of the
+// picture); files store the top row first, and these writers flip, here and nowhere else.
 #pragma once
 
 #include <cstdint>

@@ -27,7 +27,7 @@ struct GrayImage {
   float at(int i, int j) const { return values[static_cast<size_t>(j) * width + i]; }
   // Bilinear between pixel centres, 0 outside the image.
   float sample(const dvec2& pixel) const;
-  // Rows top-down, as RGBA8 (grey), for image files.
+  // As RGBA8 (grey), rows bottom-up (scene/image_io.h writes them).
   std::vector<uint8_t> toRgba8() const;
 };
 
