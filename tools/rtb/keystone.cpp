@@ -42,18 +42,30 @@ struct Candidate {
   std::string unusable; // why there is no matrix
 };
 
-} // namespace
+// What the sections of the report share.
+struct Context {
+  const projection::Site& site;
+  const projection::Viewing& v;
+  const projection::ProjectorModel& p;
+  glm::ivec2 res; // the projector's
+  int winW, winH; // the image of the window
+  Outputs& out;
+};
 
-KeystoneResult runKeystone(const KeystoneRequest& req) {
-  const projection::Site site =
-      req.site.empty() ? projection::defaultSite() : projection::loadSite(req.site);
-  const projection::SiteProjection sp = projection::projectSite(site);
-  if (!sp.projector)
-    throw projection::InputError(site.file, 0, "projector",
-                                 "rtb keystone needs a [projector] section");
+// A part of the report: its JSON and its lines for the terminal.
+struct Section {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  std::string lines;
+  bool checkedOk = false; // the landing section: the checked matrix lands within the bounds
+};
+
+// The matrices to measure: every mode's (the site's own with its z row, the others with
+// their default rows; unusable ones say why), and the user's matrix file. `checked` is
+// the name of the one the verdict is about.
+std::vector<Candidate> candidatesOf(const KeystoneRequest& req,
+                                    const projection::SiteProjection& sp, std::string& checked) {
   const projection::Viewing& v = sp.viewing;
   const projection::ProjectorModel& p = *sp.projector;
-
   std::vector<Candidate> candidates;
   for (projection::KeystoneMode mode :
        {projection::KeystoneMode::None, projection::KeystoneMode::PaperPrinted,
@@ -69,8 +81,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
     }
     candidates.push_back(c);
   }
-  KeystoneResult result;
-  result.checked = std::string(projection::toString(sp.keystone.mode));
+  checked = std::string(projection::toString(sp.keystone.mode));
   if (!req.matrix.empty()) {
     const dmat4 K = projection::loadMatrixFile(req.matrix);
     try {
@@ -79,35 +90,21 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
       throw projection::InputError(req.matrix, 0, e.field(), e.reason());
     }
     candidates.push_back({"matrix", K, ""});
-    result.checked = "matrix";
+    checked = "matrix";
   }
 
-  Outputs out(req.outDir);
-  const glm::ivec2 res = p.parameters().resolution;
-  // The image of the window: about the projector's width in pixels, neither side above
-  // 2048 (nor below 16), the window's aspect.
-  const double aspect = v.height / v.width;
-  const int winW = std::clamp(
-      static_cast<int>(std::min<double>(std::clamp(res.x, 256, 2048), 2048.0 / aspect)), 16, 2048);
-  const int winH = std::clamp(static_cast<int>(std::lround(winW * aspect)), 16, 2048);
-  const scene::PatternMesh pattern = scene::dotPattern(v);
-  // The undistorted image of the window: the pattern drawn from the eye, no keystone.
-  const scene::GrayImage undistorted =
-      scene::renderFrame(pattern.mesh, v.clipFromView * v.viewFromWorld, glm::ivec2(winW, winH));
+  return candidates;
+}
 
-  nlohmann::ordered_json report;
-  report["site"] = site.file;
-  report["checked"] = result.checked;
-  report["bound"] = {{"mm", projection::kLandingBoundMm}, {"px", projection::kLandingBoundPx}};
-  report["projector_resolution"] = {res.x, res.y};
-  report["pattern"] = {
-      {"columns", pattern.columns}, {"rows", pattern.rows}, {"radius_mm", 1e3 * pattern.radius}};
+// Where each matrix lands the window (the landing error over a grid, and the dot pattern
+// drawn by our rasteriser, thrown by the projector and found again on the table).
+Section landingByMode(const Context& ctx, const std::vector<Candidate>& candidates,
+                      const std::string& checkedName, const scene::PatternMesh& pattern,
+                      const scene::GrayImage& undistorted) {
+  const auto& [site, v, p, res, winW, winH, out] = ctx;
+  (void)site;
   nlohmann::ordered_json modes = nlohmann::ordered_json::object();
-  std::string lines = fmt::format(
-      "rtb keystone: {} (projector {}x{}, window {:.0f} x {:.0f} mm)\n"
-      "  {:<14} {:>10} {:>10} {:>9} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>8}\n",
-      site.file, res.x, res.y, 1e3 * v.width, 1e3 * v.height, "landing:", "max mm", "mean mm",
-      "max px", "mean px", "dots: max", "spacing", "straight", "missing", "image");
+  std::string lines;
   bool checkedOk = false;
   std::string worstLine;
   for (const Candidate& c : candidates) {
@@ -169,7 +166,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
                          c.name, mm(land.maxMm), mm(land.meanMm), mm(land.maxPx), mm(land.meanPx),
                          dots.missing == dots.dots.size() ? "-" : mm(dots.maxMm),
                          mm(dots.spacingMaxDeviationMm), mm(dots.straightnessMm), dots.missing,
-                         100.0 * diffFraction, c.name == result.checked ? "   <- checked" : "");
+                         100.0 * diffFraction, c.name == checkedName ? "   <- checked" : "");
 
     scene::writeRgba8(out.temp("frame_" + c.name + ".png"), frame.width, frame.height,
                       frame.toRgba8());
@@ -179,7 +176,7 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
         std::max(projection::kLandingBoundMm, std::isfinite(land.maxMm) ? land.maxMm : 1e3);
     scene::writeRgba8(out.temp("landing_" + c.name + ".png"), winW, winH,
                       scene::landingErrorMap(*c.K, v, p, winW, winH, scale));
-    if (c.name == result.checked) {
+    if (c.name == checkedName) {
       checkedOk = ok;
       const projection::LandingPoint& w = land.worst;
       worstLine = fmt::format(
@@ -190,116 +187,184 @@ KeystoneResult runKeystone(const KeystoneRequest& req) {
           dots.missing);
     }
   }
-  report["modes"] = modes;
-  lines += worstLine + "\n";
 
-  // Depth under the checked matrix, for each z row (its x, y and w rows kept).
+  Section section;
+  section.json = modes;
+  section.lines = lines + worstLine + "\n";
+  section.checkedOk = checkedOk;
+  return section;
+}
+
+// Depth under the checked matrix, for each z row (its x, y and w rows kept).
+Section depthByZRow(const Context& ctx, const dmat4& K, const std::string& checkedName) {
+  const auto& [site, v, p, res, winW, winH, out] = ctx;
+  (void)site, (void)winW, (void)winH;
+  Section section;
+  nlohmann::ordered_json& depth = section.json;
+  std::string& lines = section.lines;
+  lines += fmt::format("  depth under {} ({}x{} projector pixels), per z row:\n"
+                       "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n",
+                       checkedName, res.x, res.y, "z row", "w'/w", "effective near m",
+                       "effective far m", "range used", "bits lost", "order", "clips");
+  for (projection::ZRow z :
+       {projection::ZRow::Paper, projection::ZRow::Normalised, projection::ZRow::NearExact}) {
+    const std::string name(projection::toString(z));
+    const dmat4 Kz = projection::withZRow(K, z, v, "matrix");
+    const projection::DepthSweep sweep = projection::depthSweep(Kz, v, p);
+    const bool ordering = sweep.orderingKept;
+    const size_t clipping = sweep.clipping;
+    nlohmann::ordered_json dz;
+    dz["w_positive"] = sweep.nonPositive == 0;
+    dz["ordering_kept"] = ordering;
+    dz["clips_kept_geometry"] = clipping > 0;
+    dz["pixels_clipping"] = clipping;
+    auto span = [&](const projection::DepthSweep::Range& r) {
+      return nlohmann::ordered_json{jsonNumber(r.lo), jsonNumber(r.hi)};
+    };
+    dz["g"] = span(sweep.gRange);
+    dz["effective_near_m"] = span(sweep.nearRange);
+    dz["effective_far_m"] = span(sweep.farRange);
+    dz["range_used"] = span(sweep.rangeRange);
+    dz["bits_lost"] = span(sweep.bitsRange);
+    nlohmann::ordered_json files;
+    for (const auto& [quantity, field, range] : {std::tuple{"w", &sweep.g, sweep.gRange},
+                                                 {"near", &sweep.effectiveNear, sweep.nearRange},
+                                                 {"far", &sweep.effectiveFar, sweep.farRange},
+                                                 {"range", &sweep.rangeUsed, sweep.rangeRange},
+                                                 {"bits", &sweep.bitsLost, sweep.bitsRange}}) {
+      const std::string file = fmt::format("depth_{}_{}.png", name, quantity);
+      scene::writeRgba8(out.temp(file), res.x, res.y,
+                        scene::heatMap(*field, res.x, res.y, range.lo, range.hi));
+      files[quantity] = file;
+    }
+    dz["files"] = files;
+    depth[name] = dz;
+    auto text = [](const projection::DepthSweep::Range& r, const char* spec) {
+      return fmt::format(fmt::runtime(spec), r.lo, r.hi);
+    };
+    lines += fmt::format(
+        "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n", name,
+        text(sweep.gRange, "{:.3f}..{:.3f}"), text(sweep.nearRange, "{:.4f}..{:.4f}"),
+        std::isfinite(sweep.farRange.hi) ? text(sweep.farRange, "{:.2f}..{:.2f}") : "inf",
+        text(sweep.rangeRange, "{:.3f}..{:.3f}"), fmt::format("{:.2f}", sweep.bitsRange.hi),
+        ordering ? "kept" : "LOST", clipping ? fmt::format("{} px", clipping) : "none");
+  }
+  return section;
+}
+
+// What the eye sees: the default scene drawn with the checked matrix, thrown onto the
+// table, against the scene drawn directly from the eye through the window; and from the
+// viewer's other eye and from a second viewer, for whom the table image is wrong.
+Section whatTheEyeSees(const Context& ctx, const dmat4& K) {
+  const auto& [site, v, p, res, winW, winH, out] = ctx;
+  Section section;
+  std::string& lines = section.lines;
+  const scene::Scene sc = scene::defaultScene();
+  scene::FrameSpec shown = scene::describeFrame(sc, site, res.x, res.y);
+  shown.site.keystone.matrix = K;
+  shown.site.clipFromWorld = K * v.clipFromView * v.viewFromWorld;
+  const reference::Image frame = reference::renderOurs(shown);
+  const reference::Image table = reference::tableImage(frame, v, p, winW, winH);
+  scene::writeRgba8(out.temp("eye_table.png"), winW, winH, table.rgba());
+  lines += fmt::format("  what the eye sees (the default scene, {} triangles), table image vs a "
+                       "direct rendering from the eye:\n",
+                       shown.primitives());
+  std::vector<dvec3> points; // the scene's vertices in the world
+  for (const scene::FrameItem& it : shown.items)
+    if (!it.background)
+      for (const glm::vec3& pos : it.mesh->positions)
+        points.push_back(dvec3(it.worldFromObject * projection::dvec4(dvec3(pos), 1.0)));
+  nlohmann::ordered_json eyes = nlohmann::ordered_json::array();
+  const struct {
+    const char* name;
+    double offset; // along the window's horizontal, metres
+  } viewers[] = {{"eye", 0.0}, {"other_eye", 0.065}, {"second_viewer", 0.5}};
+  for (const auto& viewer : viewers) {
+    projection::Site s = site;
+    s.viewing.eye += viewer.offset * v.h;
+    s.keystone = projection::KeystoneMode::None;
+    const scene::FrameSpec direct = scene::describeFrame(sc, s, winW, winH);
+    const reference::Image img = reference::renderOurs(direct);
+    const reference::ImageDifference diff = reference::difference(table, img);
+    // Parallax: how far apart on the window the two eyes see the scene's points.
+    const projection::Parallax par = projection::parallaxOnWindow(v, v.VP, s.viewing.eye, points);
+    const std::string file = fmt::format("eye_{}_direct.png", viewer.name);
+    const std::string diffFile = fmt::format("eye_{}_diff.png", viewer.name);
+    scene::writeRgba8(out.temp(file), winW, winH, img.rgba());
+    scene::writeRgba8(out.temp(diffFile), winW, winH, diff.map.rgba());
+    eyes.push_back({{"viewer", viewer.name},
+                    {"offset_m", viewer.offset},
+                    {"mean_difference", diff.mean},
+                    {"fraction_off", diff.fraction},
+                    {"parallax_max_mm", par.maxMm},
+                    {"parallax_mean_mm", par.meanMm},
+                    {"files", {{"direct", file}, {"difference", diffFile}}}});
+    lines += fmt::format("  {:<14} {:>5.3f} m aside: mean difference {:5.2f}/255, {:5.2f} % of "
+                         "pixels off by > {}/255; parallax on the window max {:.1f} mm\n",
+                         viewer.name, viewer.offset, diff.mean, 100.0 * diff.fraction,
+                         reference::ImageDifference::kOff, par.maxMm);
+  }
+  section.json = {{"table", "eye_table.png"}, {"viewers", eyes}};
+  return section;
+}
+
+} // namespace
+
+KeystoneResult runKeystone(const KeystoneRequest& req) {
+  const projection::Site site =
+      req.site.empty() ? projection::defaultSite() : projection::loadSite(req.site);
+  const projection::SiteProjection sp = projection::projectSite(site);
+  if (!sp.projector)
+    throw projection::InputError(site.file, 0, "projector",
+                                 "rtb keystone needs a [projector] section");
+  const projection::Viewing& v = sp.viewing;
+  const projection::ProjectorModel& p = *sp.projector;
+  KeystoneResult result;
+  const std::vector<Candidate> candidates = candidatesOf(req, sp, result.checked);
+
+  Outputs out(req.outDir);
+  const glm::ivec2 res = p.parameters().resolution;
+  // The image of the window: about the projector's width in pixels, neither side above
+  // 2048 (nor below 16), the window's aspect.
+  const double aspect = v.height / v.width;
+  const int winW = std::clamp(
+      static_cast<int>(std::min<double>(std::clamp(res.x, 256, 2048), 2048.0 / aspect)), 16, 2048);
+  const int winH = std::clamp(static_cast<int>(std::lround(winW * aspect)), 16, 2048);
+  const Context ctx{site, v, p, res, winW, winH, out};
+  const scene::PatternMesh pattern = scene::dotPattern(v);
+  // The undistorted image of the window: the pattern drawn from the eye, no keystone.
+  const scene::GrayImage undistorted =
+      scene::renderFrame(pattern.mesh, v.clipFromView * v.viewFromWorld, glm::ivec2(winW, winH));
+
+  nlohmann::ordered_json report;
+  report["site"] = site.file;
+  report["checked"] = result.checked;
+  report["bound"] = {{"mm", projection::kLandingBoundMm}, {"px", projection::kLandingBoundPx}};
+  report["projector_resolution"] = {res.x, res.y};
+  report["pattern"] = {
+      {"columns", pattern.columns}, {"rows", pattern.rows}, {"radius_mm", 1e3 * pattern.radius}};
+  std::string lines = fmt::format(
+      "rtb keystone: {} (projector {}x{}, window {:.0f} x {:.0f} mm)\n"
+      "  {:<14} {:>10} {:>10} {:>9} {:>9}   {:>10} {:>9} {:>9} {:>9}   {:>8}\n",
+      site.file, res.x, res.y, 1e3 * v.width, 1e3 * v.height, "landing:", "max mm", "mean mm",
+      "max px", "mean px", "dots: max", "spacing", "straight", "missing", "image");
+
+  const Section landing = landingByMode(ctx, candidates, result.checked, pattern, undistorted);
+  report["modes"] = landing.json;
+  lines += landing.lines;
   const Candidate& checked =
       *std::find_if(candidates.begin(), candidates.end(),
                     [&](const Candidate& c) { return c.name == result.checked; });
-  nlohmann::ordered_json depth = nlohmann::ordered_json::object();
+  report["depth"] = nlohmann::ordered_json::object();
   if (checked.K) {
-    lines += fmt::format("  depth under {} ({}x{} projector pixels), per z row:\n"
-                         "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n",
-                         result.checked, res.x, res.y, "z row", "w'/w", "effective near m",
-                         "effective far m", "range used", "bits lost", "order", "clips");
-    for (projection::ZRow z :
-         {projection::ZRow::Paper, projection::ZRow::Normalised, projection::ZRow::NearExact}) {
-      const std::string name(projection::toString(z));
-      const dmat4 Kz = projection::withZRow(*checked.K, z, v, "matrix");
-      const projection::DepthSweep sweep = projection::depthSweep(Kz, v, p);
-      const bool ordering = sweep.orderingKept;
-      const size_t clipping = sweep.clipping;
-      nlohmann::ordered_json dz;
-      dz["w_positive"] = sweep.nonPositive == 0;
-      dz["ordering_kept"] = ordering;
-      dz["clips_kept_geometry"] = clipping > 0;
-      dz["pixels_clipping"] = clipping;
-      auto span = [&](const projection::DepthSweep::Range& r) {
-        return nlohmann::ordered_json{jsonNumber(r.lo), jsonNumber(r.hi)};
-      };
-      dz["g"] = span(sweep.gRange);
-      dz["effective_near_m"] = span(sweep.nearRange);
-      dz["effective_far_m"] = span(sweep.farRange);
-      dz["range_used"] = span(sweep.rangeRange);
-      dz["bits_lost"] = span(sweep.bitsRange);
-      nlohmann::ordered_json files;
-      for (const auto& [quantity, field, range] : {std::tuple{"w", &sweep.g, sweep.gRange},
-                                                   {"near", &sweep.effectiveNear, sweep.nearRange},
-                                                   {"far", &sweep.effectiveFar, sweep.farRange},
-                                                   {"range", &sweep.rangeUsed, sweep.rangeRange},
-                                                   {"bits", &sweep.bitsLost, sweep.bitsRange}}) {
-        const std::string file = fmt::format("depth_{}_{}.png", name, quantity);
-        scene::writeRgba8(out.temp(file), res.x, res.y,
-                          scene::heatMap(*field, res.x, res.y, range.lo, range.hi));
-        files[quantity] = file;
-      }
-      dz["files"] = files;
-      depth[name] = dz;
-      auto text = [](const projection::DepthSweep::Range& r, const char* spec) {
-        return fmt::format(fmt::runtime(spec), r.lo, r.hi);
-      };
-      lines += fmt::format(
-          "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n", name,
-          text(sweep.gRange, "{:.3f}..{:.3f}"), text(sweep.nearRange, "{:.4f}..{:.4f}"),
-          std::isfinite(sweep.farRange.hi) ? text(sweep.farRange, "{:.2f}..{:.2f}") : "inf",
-          text(sweep.rangeRange, "{:.3f}..{:.3f}"), fmt::format("{:.2f}", sweep.bitsRange.hi),
-          ordering ? "kept" : "LOST", clipping ? fmt::format("{} px", clipping) : "none");
-    }
+    const Section depth = depthByZRow(ctx, *checked.K, result.checked);
+    report["depth"] = depth.json;
+    lines += depth.lines;
+    const Section eye = whatTheEyeSees(ctx, *checked.K);
+    report["eye"] = eye.json;
+    lines += eye.lines;
   }
-  report["depth"] = depth;
-
-  // What the eye sees: the default scene drawn with the checked matrix, thrown onto the
-  // table, against the scene drawn directly from the eye through the window; and from
-  // the viewer's other eye and from a second viewer, for whom the table image is wrong.
-  if (checked.K) {
-    const scene::Scene sc = scene::defaultScene();
-    scene::FrameSpec shown = scene::describeFrame(sc, site, res.x, res.y);
-    shown.site.keystone.matrix = *checked.K;
-    shown.site.clipFromWorld = *checked.K * v.clipFromView * v.viewFromWorld;
-    const reference::Image frame = reference::renderOurs(shown);
-    const reference::Image table = reference::tableImage(frame, v, p, winW, winH);
-    scene::writeRgba8(out.temp("eye_table.png"), winW, winH, table.rgba());
-    lines += fmt::format("  what the eye sees (the default scene, {} triangles), table image vs a "
-                         "direct rendering from the eye:\n",
-                         shown.primitives());
-    std::vector<dvec3> points; // the scene's vertices in the world
-    for (const scene::FrameItem& it : shown.items)
-      if (!it.background)
-        for (const glm::vec3& pos : it.mesh->positions)
-          points.push_back(dvec3(it.worldFromObject * projection::dvec4(dvec3(pos), 1.0)));
-    nlohmann::ordered_json eyes = nlohmann::ordered_json::array();
-    const struct {
-      const char* name;
-      double offset; // along the window's horizontal, metres
-    } viewers[] = {{"eye", 0.0}, {"other_eye", 0.065}, {"second_viewer", 0.5}};
-    for (const auto& viewer : viewers) {
-      projection::Site s = site;
-      s.viewing.eye += viewer.offset * v.h;
-      s.keystone = projection::KeystoneMode::None;
-      const scene::FrameSpec direct = scene::describeFrame(sc, s, winW, winH);
-      const reference::Image img = reference::renderOurs(direct);
-      const reference::ImageDifference diff = reference::difference(table, img);
-      // Parallax: how far apart on the window the two eyes see the scene's points.
-      const projection::Parallax par = projection::parallaxOnWindow(v, v.VP, s.viewing.eye, points);
-      const std::string file = fmt::format("eye_{}_direct.png", viewer.name);
-      const std::string diffFile = fmt::format("eye_{}_diff.png", viewer.name);
-      scene::writeRgba8(out.temp(file), winW, winH, img.rgba());
-      scene::writeRgba8(out.temp(diffFile), winW, winH, diff.map.rgba());
-      eyes.push_back({{"viewer", viewer.name},
-                      {"offset_m", viewer.offset},
-                      {"mean_difference", diff.mean},
-                      {"fraction_off", diff.fraction},
-                      {"parallax_max_mm", par.maxMm},
-                      {"parallax_mean_mm", par.meanMm},
-                      {"files", {{"direct", file}, {"difference", diffFile}}}});
-      lines += fmt::format("  {:<14} {:>5.3f} m aside: mean difference {:5.2f}/255, {:5.2f} % of "
-                           "pixels off by > {}/255; parallax on the window max {:.1f} mm\n",
-                           viewer.name, viewer.offset, diff.mean, 100.0 * diff.fraction,
-                           reference::ImageDifference::kOff, par.maxMm);
-    }
-    report["eye"] = {{"table", "eye_table.png"}, {"viewers", eyes}};
-  }
+  const bool checkedOk = landing.checkedOk;
   report["within_bound"] = checkedOk;
   {
     std::ofstream f(out.temp("keystone.json"));
