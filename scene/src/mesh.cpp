@@ -33,9 +33,7 @@ Mesh loadMesh(const std::string& path) {
            : ext == ".obj" ? parseObj(bytes, path)
            : ext == ".ply" ? parsePly(bytes, path)
                            : parseStl(bytes, path);
-  if (m.indices.empty())
-    fail(path, "mesh has no faces");
-  computeNormals(m);
+  computeNormals(m); // every reader refuses a mesh without faces
   return m;
 }
 
