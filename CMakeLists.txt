@@ -43,6 +43,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(OpenMesh REQUIRED)
+include(cmake/rtbDeps.cmake)
 
 add_subdirectory(projection)
 add_subdirectory(raster)
@@ -69,6 +71,7 @@ configure_package_config_file(cmake/rtbConfig.cmake.in ${PROJECT_BINARY_DIR}/rtb
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/rtbConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/rtbConfig.cmake ${PROJECT_BINARY_DIR}/rtbConfigVersion.cmake
+              cmake/rtbDeps.cmake
         DESTINATION ${RTB_CMAKE_DIR})
 
 if(RTB_BUILD_TESTS)

@@ -1,6 +1,7 @@
 # One Catch2 runner for the whole suite, its cases tagged by library
 # ([projection], [tools], ...) and registered one by one with CTest.
 find_package(Catch2 2 REQUIRED)
+find_package(embree 3 REQUIRED) # scan_test: silhouettes and self-intersection, by Embree
 include(Catch)
 
 add_executable(rtb_tests
@@ -19,6 +20,7 @@ add_executable(rtb_tests
   raster/stages_test.cpp
   scene/mesh_test.cpp
   scene/phantom_test.cpp
+  scene/scan_test.cpp
   scene/scene_file_test.cpp
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
@@ -31,7 +33,7 @@ add_executable(rtb_tests
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
-                                        PkgConfig::OpenImageIO TBB::tbb)
+                                        PkgConfig::OpenImageIO TBB::tbb embree)
 target_compile_definitions(rtb_tests PRIVATE
   RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -39,7 +41,10 @@ set_target_properties(rtb_tests PROPERTIES RTB_TEST_CODE ON)
 add_dependencies(rtb_tests rtb)
 # -w NoTests: a CTest entry whose name matches no test case (a name with a ";" is split
 # by CMake) fails instead of passing with nothing run.
-catch_discover_tests(rtb_tests EXTRA_ARGS -w NoTests)
+# RTB_CACHE_DIR: the tests share one phantom cache in the build tree (a test that builds
+# the phantom from scratch says so and bypasses it).
+catch_discover_tests(rtb_tests EXTRA_ARGS -w NoTests
+                     PROPERTIES ENVIRONMENT "RTB_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 
 # The installed package, as another project uses it.
 set(RTB_CONSUMER_FLAGS "")

@@ -5,7 +5,8 @@ add_library(rtb_commands STATIC
   rtb/crosscheck.cpp
   rtb/bench.cpp
   rtb/keystone.cpp
-  rtb/outputs.cpp)
+  rtb/outputs.cpp
+  rtb/phantom.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
   PUBLIC projection raster scene reference bench_harness nlohmann_json::nlohmann_json

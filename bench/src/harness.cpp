@@ -50,7 +50,7 @@ scene::FrameSpec frameOf(const Group& g, uint64_t maxTriangles) {
     for (scene::SceneMesh& m : sc.meshes)
       m.peel = 0.0; // whole: the features add the planes
     sc.lateral = 0.0;
-    sc.phantomTriangles = std::max<uint64_t>(budget, 64);
+    sc.phantomTriangles = std::max<uint64_t>(budget, scene::kMinPhantomTriangles);
   } else if (g.scene == "sphere") {
     sc.meshes.clear();
   } else {

@@ -92,8 +92,12 @@ FrameSpec describeFrame(const Scene& sc, const projection::Site& site, int width
                       glm::vec3(v.C2 + v.C3 - v.C1 + below), glm::vec3(v.C3 + below)};
   table->indices = {0, 1, 2, 0, 2, 3};
   f.table = table;
+  // The linen's texture: the phantom's photographs (the woven texture where there is no
+  // phantom: the benchmark's textured meshes).
+  const Phantom* ph = f.instance->phantom.get();
   f.texture = std::make_shared<const raster::Texture>(
-      raster::Texture::fromRgba8(256, 256, wovenTexture(), true));
+      ph ? raster::Texture::fromRgba8(kCompositeSize, kCompositeSize, ph->photographs, true)
+         : raster::Texture::fromRgba8(256, 256, wovenTexture(), true));
 
   FrameItem top;
   top.name = "window (the table top: background, no depth write)";

@@ -75,8 +75,10 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
       // Peel planes belong to the body, whatever moves the object within it.
       for (const glm::dvec4& plane : peelPlanes(*inst.phantom, *sm.phantom, pose))
         item.planes.push_back(plane * bodyFromObject);
-      if (*sm.phantom == PhantomObject::Linen)
-        item.uvs = &inst.phantom->linenUvs;
+      if (*sm.phantom == PhantomObject::Linen) { // drawn with the photographs
+        item.mesh = &inst.phantom->linenTextured.mesh;
+        item.uvs = &inst.phantom->linenTextured.uvs;
+      }
     } else {
       item.name = sm.file;
       const std::string path = scene.resolve(sm.file);

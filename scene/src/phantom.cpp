@@ -1,182 +1,28 @@
-// The phantom: every object is built from closed "rings" surfaces (a UV sphere's
-// topology: two poles and rings of equal size), 2 s (k - 1) triangles for s slices and
-// k segments, with s and k chosen to meet the object's budget.
+// The phantom: the Table 1 objects as iso-surfaces of the synthetic CT scan
+// (scene/volume.h, scene/surfaces.h), each decimated to its share of the budget; built
+// once per budget and kept in a cache (docs/scene.md, "The phantom's cache").
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <functional>
-#include <limits>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <raster/framebuffer.h>
 #include <scene/instance.h>
 #include <scene/phantom.h>
+#include <scene/surfaces.h>
 
 namespace scene {
 namespace {
 
 using glm::dvec3;
-
-// A ring surface: at parameter t in [0, 1] along the axis, the ring centred at
-// centre(t) with half-axes rx(t) along x and rz(t) along z, in the plane y = y(t).
-struct RingShape {
-  std::function<double(double)> y, rx, rz, cx, cz;
-};
-
-// Slices s and segments k with 2 s (k - 1) as near `target` as possible, keeping the
-// ring spacing and the slice width in a sensible ratio (aspect = slices per segment).
-std::pair<int, int> chooseResolution(uint64_t target, double aspect) {
-  target = std::max<uint64_t>(target, 6);
-  std::pair<int, int> best{3, 2};
-  double bestError = std::numeric_limits<double>::infinity();
-  for (int s = 3; s <= 4096; ++s) {
-    const double kf = static_cast<double>(target) / (2.0 * s) + 1.0;
-    for (int k : {static_cast<int>(std::floor(kf)), static_cast<int>(std::ceil(kf))}) {
-      if (k < 2)
-        continue;
-      const double ratio = s / static_cast<double>(k - 1);
-      if (ratio < aspect / 2.5 || ratio > aspect * 2.5)
-        continue;
-      const double err = std::abs(2.0 * s * (k - 1) - static_cast<double>(target));
-      if (err < bestError) {
-        bestError = err;
-        best = {s, k};
-      }
-    }
-  }
-  return best;
-}
-
-// Appends the ring surface, outward oriented, with normals from the positions.
-void addRings(Mesh& m, const RingShape& f, int s, int k, std::vector<glm::vec2>* uvs) {
-  const uint32_t base = static_cast<uint32_t>(m.positions.size());
-  auto point = [&](double t, double theta) {
-    return dvec3(f.cx(t) + f.rx(t) * std::cos(theta), f.y(t), f.cz(t) + f.rz(t) * std::sin(theta));
-  };
-  m.positions.push_back(glm::vec3(point(0.0, 0.0))); // pole at t = 0
-  if (uvs)
-    uvs->push_back({0.0f, 0.0f});
-  for (int i = 1; i < k; ++i)
-    for (int j = 0; j < s; ++j) {
-      const double t = static_cast<double>(i) / k, theta = 2.0 * std::numbers::pi * j / s;
-      m.positions.push_back(glm::vec3(point(t, theta)));
-      if (uvs)
-        uvs->push_back({static_cast<float>(2.0 * j / s), static_cast<float>(4.0 * t)});
-    }
-  m.positions.push_back(glm::vec3(point(1.0, 0.0))); // pole at t = 1
-  if (uvs)
-    uvs->push_back({0.0f, 4.0f});
-  const uint32_t top = base + 1 + static_cast<uint32_t>((k - 1) * s);
-  auto ring = [&](int i, int j) { return base + 1 + static_cast<uint32_t>((i - 1) * s + (j % s)); };
-  // Orientation: y grows with t, theta turns from +x to +z; (dP/dt) x (dP/dtheta) points out.
-  for (int j = 0; j < s; ++j)
-    m.indices.insert(m.indices.end(), {base, ring(1, j), ring(1, j + 1)});
-  for (int i = 1; i + 1 < k; ++i)
-    for (int j = 0; j < s; ++j) {
-      const uint32_t a = ring(i, j), b = ring(i, j + 1), c = ring(i + 1, j), d = ring(i + 1, j + 1);
-      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
-    }
-  for (int j = 0; j < s; ++j)
-    m.indices.insert(m.indices.end(), {top, ring(k - 1, j + 1), ring(k - 1, j)});
-}
-
-// An ellipsoid with the given centre and half-axes, its axis along y.
-RingShape ellipsoid(dvec3 c, dvec3 r) {
-  return {[=](double t) { return c.y - r.y * std::cos(std::numbers::pi * t); },
-          [=](double t) { return r.x * std::sin(std::numbers::pi * t); },
-          [=](double t) { return r.z * std::sin(std::numbers::pi * t); },
-          [=](double) { return c.x; }, [=](double) { return c.z; }};
-}
-
-// A limb between y0 and y1 (at x, z), radius r, with rounded ends.
-RingShape limb(double x, double z, double y0, double y1, double r) {
-  if (y0 > y1) // rings run up the y axis, which keeps the faces turned outwards
-    std::swap(y0, y1);
-  return {[=](double t) { return y0 + (y1 - y0) * t; },
-          [=](double t) { return r * std::pow(std::sin(std::numbers::pi * t), 0.3); },
-          [=](double t) { return r * std::pow(std::sin(std::numbers::pi * t), 0.3); },
-          [=](double) { return x; }, [=](double) { return z; }};
-}
-
-// The body's outline along its axis: y, half-width, half-thickness (skin).
-struct ProfilePoint {
-  double y, a, b;
-};
-constexpr ProfilePoint kSkinProfile[] = {
-    {-0.520, 0.060, 0.040}, {-0.500, 0.070, 0.045}, {-0.470, 0.085, 0.050}, {-0.300, 0.100, 0.058},
-    {-0.150, 0.120, 0.065}, {-0.080, 0.170, 0.075}, {0.050, 0.175, 0.078},  {0.250, 0.180, 0.080},
-    {0.300, 0.160, 0.075},  {0.325, 0.080, 0.060},  {0.345, 0.090, 0.080},  {0.400, 0.095, 0.088},
-    {0.460, 0.090, 0.085},  {0.520, 0.075, 0.075}};
-
-ProfilePoint profileAt(double y) {
-  const auto* p = kSkinProfile;
-  const size_t n = std::size(kSkinProfile);
-  if (y <= p[0].y)
-    return p[0];
-  for (size_t i = 1; i < n; ++i)
-    if (y <= p[i].y) {
-      const double l = (y - p[i - 1].y) / (p[i].y - p[i - 1].y);
-      const double f = 0.5 - 0.5 * std::cos(std::numbers::pi * l); // no kinks between points
-      return {y, p[i - 1].a + f * (p[i].a - p[i - 1].a), p[i - 1].b + f * (p[i].b - p[i - 1].b)};
-    }
-  return p[n - 1];
-}
-
-// Skin (offset 0) and linen (offset > 0): cross-sections centred at z = b_skin(y), so the
-// skin rests on its back at z = 0 and the linen wraps around it.
-RingShape body(double offset) {
-  const double y0 = kSkinProfile[0].y - offset, y1 = std::end(kSkinProfile)[-1].y + offset;
-  auto yAt = [=](double t) { return y0 + (y1 - y0) * t; };
-  auto clampY = [](double y) {
-    return std::clamp(y, kSkinProfile[0].y, std::end(kSkinProfile)[-1].y);
-  };
-  auto grow = [=](double t, double skin) {
-    // Round the ends off: elliptic caps over the last kCap metres at each end.
-    constexpr double kCap = 0.05;
-    const double e = std::min(yAt(t) - y0, y1 - yAt(t)) / kCap;
-    const double cap = e >= 1.0 ? 1.0 : std::sqrt(std::max(0.0, 1.0 - (1.0 - e) * (1.0 - e)));
-    return (skin + offset) * cap;
-  };
-  return {yAt, [=](double t) { return grow(t, profileAt(clampY(yAt(t))).a); },
-          [=](double t) { return grow(t, profileAt(clampY(yAt(t))).b); },
-          [](double) { return 0.0; }, [=](double t) { return profileAt(clampY(yAt(t))).b; }};
-}
-
-struct Part {
-  RingShape shape;
-  double aspect; // slices per segment
-};
-
-std::vector<Part> partsOf(PhantomObject o) {
-  switch (o) {
-  case PhantomObject::Skull:
-    return {{ellipsoid({0, 0.40, 0.088}, {0.070, 0.075, 0.068}), 1.6}};
-  case PhantomObject::Arms:
-    return {{limb(-0.125, 0.06, 0.29, -0.08, 0.022), 0.3},
-            {limb(0.125, 0.06, 0.29, -0.08, 0.022), 0.3}};
-  case PhantomObject::LegUpper:
-    return {{limb(-0.05, 0.05, -0.12, -0.27, 0.030), 0.8},
-            {limb(0.05, 0.05, -0.12, -0.27, 0.030), 0.8}};
-  case PhantomObject::Knee:
-    return {{ellipsoid({-0.047, -0.29, 0.05}, {0.028, 0.024, 0.028}), 2.0},
-            {ellipsoid({0.047, -0.29, 0.05}, {0.028, 0.024, 0.028}), 2.0}};
-  case PhantomObject::LegLower:
-    return {{limb(-0.045, 0.05, -0.31, -0.47, 0.022), 0.7},
-            {limb(0.045, 0.05, -0.31, -0.47, 0.022), 0.7}};
-  case PhantomObject::Chest:
-    return {{ellipsoid({0, 0.19, 0.085}, {0.110, 0.110, 0.060}), 2.0}};
-  case PhantomObject::Spine:
-    return {{limb(0, 0.035, -0.12, 0.31, 0.015), 0.25}};
-  case PhantomObject::Liver:
-    return {{ellipsoid({-0.04, 0.08, 0.08}, {0.070, 0.045, 0.035}), 2.0}};
-  case PhantomObject::Heart:
-    return {{ellipsoid({0.02, 0.21, 0.09}, {0.030, 0.035, 0.025}), 2.0}};
-  case PhantomObject::Skin:
-    return {{body(0.0), 0.6}};
-  case PhantomObject::Linen:
-    return {{body(0.015), 0.6}};
-  }
-  return {};
-}
 
 constexpr Material kBone{"bone", {0.89f, 0.85f, 0.74f, 1.0f}};
 constexpr Material kRibs{"bone", {0.84f, 0.80f, 0.68f, 1.0f}};
@@ -184,6 +30,120 @@ constexpr Material kDriedSkin{"dried skin", {0.55f, 0.38f, 0.22f, 1.0f}};
 constexpr Material kLinen{"linen", {0.95f, 0.92f, 0.84f, 1.0f}, true};
 constexpr Material kLiver{"liver", {0.45f, 0.18f, 0.12f, 1.0f}};
 constexpr Material kHeart{"heart", {0.62f, 0.14f, 0.13f, 1.0f}};
+
+uint64_t shareOf(const PhantomObjectInfo& info, uint64_t total) {
+  const double share = static_cast<double>(info.paperTriangles) / kPaperTriangles;
+  return static_cast<uint64_t>(std::llround(share * static_cast<double>(total)));
+}
+
+// The cache: one file per budget, checked by a hash of its bytes; anything wrong with
+// it (missing, short, another version, a bad hash) and the phantom is built again.
+constexpr char kCacheMagic[] = "rtb phantom cache\n";
+
+uint64_t fnv1a(const char* p, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i)
+    h = (h ^ static_cast<unsigned char>(p[i])) * 1099511628211ull;
+  return h;
+}
+
+std::string cacheName(uint64_t total) {
+  const ScanParameters sp;
+  return fmt::format("phantom-v{}-{}x{}x{}-{}.bin", kScanVersion, sp.dims.x, sp.dims.y, sp.dims.z,
+                     total);
+}
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void putAll(std::string& out, const std::vector<T>& v) {
+  put(out, static_cast<uint64_t>(v.size()));
+  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+std::string serialise(const Phantom& ph, uint64_t total) {
+  std::string out(kCacheMagic);
+  put(out, static_cast<uint32_t>(kScanVersion));
+  put(out, total);
+  for (const Mesh& m : ph.meshes) {
+    putAll(out, m.positions);
+    putAll(out, m.indices);
+  }
+  putAll(out, ph.linenTextured.mesh.positions);
+  putAll(out, ph.linenTextured.mesh.indices);
+  putAll(out, ph.linenTextured.uvs);
+  putAll(out, ph.linenTextured.view);
+  putAll(out, ph.linenTextured.source);
+  putAll(out, ph.photographs);
+  put(out, fnv1a(out.data(), out.size()));
+  return out;
+}
+
+std::optional<Phantom> deserialise(const std::string& in, uint64_t total) {
+  const size_t magic = sizeof(kCacheMagic) - 1;
+  if (in.size() < magic + 12 + 8 || in.compare(0, magic, kCacheMagic) != 0)
+    return std::nullopt;
+  uint64_t hash;
+  std::memcpy(&hash, in.data() + in.size() - 8, 8);
+  if (fnv1a(in.data(), in.size() - 8) != hash)
+    return std::nullopt;
+  size_t at = magic;
+  const size_t end = in.size() - 8;
+  auto get = [&](auto& v) {
+    if (end - at < sizeof(v))
+      return false;
+    std::memcpy(&v, in.data() + at, sizeof(v));
+    at += sizeof(v);
+    return true;
+  };
+  auto getAll = [&](auto& v) {
+    uint64_t n;
+    if (!get(n) || n > (end - at) / sizeof(v[0]))
+      return false;
+    v.resize(n);
+    std::memcpy(v.data(), in.data() + at, n * sizeof(v[0]));
+    at += n * sizeof(v[0]);
+    return true;
+  };
+  uint32_t version;
+  uint64_t budget;
+  if (!get(version) || version != kScanVersion || !get(budget) || budget != total)
+    return std::nullopt;
+  Phantom ph;
+  for (Mesh& m : ph.meshes) {
+    if (!getAll(m.positions) || !getAll(m.indices) || m.indices.size() % 3 != 0)
+      return std::nullopt;
+    for (uint32_t i : m.indices)
+      if (i >= m.positions.size())
+        return std::nullopt;
+    computeNormals(m);
+  }
+  TexturedMesh& tm = ph.linenTextured;
+  if (!getAll(tm.mesh.positions) || !getAll(tm.mesh.indices) || !getAll(tm.uvs) ||
+      !getAll(tm.view) || !getAll(tm.source) || !getAll(ph.photographs) || at != end)
+    return std::nullopt;
+  const Mesh& linen = ph[PhantomObject::Linen];
+  if (tm.uvs.size() != tm.mesh.positions.size() || tm.source.size() != tm.mesh.positions.size() ||
+      tm.view.size() != tm.mesh.triangles() || tm.mesh.indices.size() != linen.indices.size() ||
+      ph.photographs.size() != size_t(kCompositeSize) * kCompositeSize)
+    return std::nullopt;
+  for (uint32_t i : tm.mesh.indices)
+    if (i >= tm.mesh.positions.size())
+      return std::nullopt;
+  for (uint32_t v : tm.source)
+    if (v >= linen.positions.size())
+      return std::nullopt;
+  tm.mesh.normals.clear();
+  for (uint32_t v : tm.source)
+    tm.mesh.normals.push_back(linen.normals[v]);
+  return ph;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 } // namespace
 
@@ -218,19 +178,124 @@ uint64_t Phantom::triangles() const {
   return n;
 }
 
-Phantom makePhantom(uint64_t totalTriangles) {
+std::filesystem::path phantomCacheDir() {
+  if (const char* dir = std::getenv("RTB_CACHE_DIR"))
+    return dir; // empty: no cache
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "rtb";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "rtb";
+  return {};
+}
+
+Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport* report) {
+  PhantomReport local;
+  PhantomReport& r = report ? *report : local;
   Phantom ph;
-  for (const PhantomObjectInfo& info : phantomObjects()) {
-    const double share = static_cast<double>(info.paperTriangles) / kPaperTriangles;
-    const uint64_t budget =
-        static_cast<uint64_t>(std::llround(share * static_cast<double>(totalTriangles)));
-    Mesh& m = ph.meshes[static_cast<size_t>(info.object)];
-    const std::vector<Part> parts = partsOf(info.object);
-    for (const Part& p : parts) {
-      const auto [s, k] = chooseResolution(budget / parts.size(), p.aspect);
-      addRings(m, p.shape, s, k, info.object == PhantomObject::Linen ? &ph.linenUvs : nullptr);
+  std::array<double, kPhantomObjects> surfaceS{}, decimateS{};
+  Mesh outer; // the linen at full resolution, for the photographs
+  tbb::parallel_for(0, kPhantomObjects, [&](int o) {
+    const PhantomObjectInfo& info = phantomObjects()[o];
+    const uint64_t budget = shareOf(info, totalTriangles);
+    auto t = std::chrono::steady_clock::now();
+    // Fine enough to be decimated: at least 3 times the budget where supersampling
+    // (up to 4 times finer) can give it, then Loop subdivision.
+    int s = 1;
+    Mesh full = isoSurface(scan, info.object, s);
+    const double want = 3.0 * static_cast<double>(budget);
+    if (static_cast<double>(full.triangles()) < want) {
+      const int s2 = std::min(
+          4, static_cast<int>(std::ceil(std::sqrt(want / static_cast<double>(full.triangles())))));
+      if (s2 > s) {
+        s = s2;
+        full = isoSurface(scan, info.object, s);
+      }
     }
-    computeNormals(m);
+    int steps = 0;
+    while (static_cast<double>(full.triangles()) * std::pow(4.0, steps) <
+           1.2 * static_cast<double>(budget))
+      ++steps;
+    if (steps > 0)
+      full = subdivide(full, steps);
+    surfaceS[o] = secondsSince(t);
+    r.fullTriangles[o] = full.triangles();
+    r.supersample[o] = s;
+    r.subdivisions[o] = steps;
+    t = std::chrono::steady_clock::now();
+    ph.meshes[o] = decimate(full, budget);
+    if (info.object == PhantomObject::Linen)
+      outer = std::move(full);
+    decimateS[o] = secondsSince(t);
+  });
+  // Objects whose pieces cannot be made as small as their share (tiny budgets: a closed
+  // piece keeps 4 triangles, a ring more) are over it; the others give up the excess, in
+  // proportion to what they have, so that the total stays within the budget.
+  uint64_t total = 0, give = 0;
+  std::array<bool, kPhantomObjects> over{};
+  for (int o = 0; o < kPhantomObjects; ++o) {
+    const uint64_t share = shareOf(phantomObjects()[o], totalTriangles);
+    const uint64_t n = ph.meshes[o].triangles();
+    over[o] = n > share + share / 100 + 1;
+    total += n;
+    give += over[o] ? 0 : n;
+  }
+  if (total > totalTriangles && give > 2 * (total - totalTriangles)) {
+    const uint64_t excess = total - totalTriangles;
+    const auto t = std::chrono::steady_clock::now();
+    tbb::parallel_for(0, kPhantomObjects, [&](int o) {
+      if (over[o])
+        return;
+      const uint64_t n = ph.meshes[o].triangles();
+      ph.meshes[o] = decimate(ph.meshes[o], n - (excess * n + give - 1) / give);
+    });
+    r.decimateSeconds += secondsSince(t);
+  }
+  for (int o = 0; o < kPhantomObjects; ++o)
+    r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
+  // The photographs, of the full-resolution outer layer; its decimated mesh textured.
+  const auto t = std::chrono::steady_clock::now();
+  ph.photographs = takePhotographs(outer, photoCameras());
+  ph.linenTextured = projectTexture(ph[PhantomObject::Linen], photoCameras());
+  r.photographSeconds = secondsSince(t);
+  return ph;
+}
+
+Phantom makePhantom(uint64_t totalTriangles, PhantomReport* report) {
+  const std::filesystem::path dir = phantomCacheDir();
+  const std::filesystem::path file = dir.empty() ? dir : dir / cacheName(totalTriangles);
+  if (!file.empty()) {
+    std::ifstream in(file, std::ios::binary);
+    if (in) {
+      std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (std::optional<Phantom> ph = deserialise(bytes, totalTriangles)) {
+        if (report)
+          report->fromCache = true;
+        return std::move(*ph);
+      }
+    }
+  }
+  PhantomReport local;
+  PhantomReport& r = report ? *report : local;
+  const auto t = std::chrono::steady_clock::now();
+  const Volume scan = makeScan();
+  r.scanSeconds = secondsSince(t);
+  Phantom ph = buildPhantom(scan, totalTriangles, &r);
+  if (!file.empty()) { // a cache that cannot be written is no cache
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const std::filesystem::path tmp =
+        file.string() + fmt::format(".{}.part", static_cast<long>(::getpid()));
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      const std::string bytes = serialise(ph, totalTriangles);
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      if (!out)
+        ec = std::make_error_code(std::errc::io_error);
+    }
+    if (!ec)
+      std::filesystem::rename(tmp, file, ec);
+    if (ec)
+      std::filesystem::remove(tmp, ec);
   }
   return ph;
 }

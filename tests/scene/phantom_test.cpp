@@ -72,8 +72,8 @@ TEST_CASE("the phantom has Table 1's triangle counts", "[scene][phantom]") {
   const Phantom small = makePhantom(kPaperTriangles / 8);
   REQUIRE(std::abs(static_cast<double>(small.triangles()) - kPaperTriangles / 8.0) <
           0.02 * kPaperTriangles / 8.0);
-  const Phantom big = makePhantom(1 << 20);
-  REQUIRE(std::abs(static_cast<double>(big.triangles()) - (1 << 20)) < 0.01 * (1 << 20));
+  const Phantom big = makePhantom(1 << 18); // above some objects' surfaces: supersampled
+  REQUIRE(std::abs(static_cast<double>(big.triangles()) - (1 << 18)) < 0.01 * (1 << 18));
 }
 
 TEST_CASE("every phantom object is closed and consistently oriented outwards", "[scene][phantom]") {
@@ -158,7 +158,40 @@ struct TopView {
     return c;
   }
   double bodyY(int row) const { return y0 + (row + 0.5) * scale; }
+  std::vector<uint32_t> primitives(const Mesh& mesh) const {
+    raster::DrawCall d;
+    d.positions = mesh.positions;
+    d.indices = mesh.indices;
+    d.clipFromObject = clipFromBody();
+    raster::Framebuffer fb(W, H);
+    raster::Rasterizer({.isa = raster::bestIsa(), .threads = 1}).draw(fb, std::span(&d, 1));
+    std::vector<uint32_t> c(static_cast<size_t>(W) * H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        c[static_cast<size_t>(y) * W + x] = fb.primitive(x, y);
+    return c;
+  }
 };
+
+// Whether triangle t straddles the cut y = cut and the centre of pixel (x, y) is within
+// 1/128 pixel of one of its edges in the top view.
+bool nearCutEdge(const TopView& v, const Mesh& m, uint32_t t, int x, int y, double cut) {
+  glm::dvec2 q[3];
+  bool below = false, above = false;
+  for (int k = 0; k < 3; ++k) {
+    const glm::vec3 p = m.positions[m.indices[3 * size_t(t) + k]];
+    below = below || p.y < cut, above = above || p.y >= cut;
+    q[k] = {(p.x - v.x0) / v.scale, (p.y - v.y0) / v.scale};
+  }
+  const glm::dvec2 c(x + 0.5, y + 0.5);
+  double nearest = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec2 a = q[k], e = q[(k + 1) % 3] - a;
+    const double l = std::clamp(glm::dot(c - a, e) / glm::dot(e, e), 0.0, 1.0);
+    nearest = std::min(nearest, glm::length(c - (a + l * e)));
+  }
+  return below && above && nearest < 1.0 / 128;
+}
 
 } // namespace
 
@@ -176,6 +209,8 @@ TEST_CASE("peeling: 0 shows the whole layer, 1 none, 0.5 cuts at the axis midpoi
     }
     PhantomPose pose;
     const auto whole = view.render(m, {});
+    const std::vector<uint32_t> firstPrimitive = view.primitives(m);
+    int onCutEdges = 0;
     pose.peel[static_cast<size_t>(o)] = 0.0;
     REQUIRE(view.render(m, peelPlanes(p, o, pose)) == whole);
     pose.peel[static_cast<size_t>(o)] = 1.0;
@@ -191,11 +226,19 @@ TEST_CASE("peeling: 0 shows the whole layer, 1 none, 0.5 cuts at the axis midpoi
         const double by = view.bodyY(y);
         if (by < mid - view.scale)
           REQUIRE(half[i] == 0); // peeled away
-        if (by > mid + view.scale)
-          REQUIRE(half[i] == whole[i]); // untouched
+        if (by > mid + view.scale && half[i] != whole[i]) {
+          // Untouched, but for a pixel centre on the edge of a triangle that the plane
+          // cuts: the clipper's new vertex snaps to the 1/256-pixel grid, which may move
+          // the edge by that much (docs/raster.md).
+          INFO("pixel " << x << ", " << y);
+          REQUIRE(whole[i] == 1);
+          REQUIRE(nearCutEdge(view, m, firstPrimitive[i], x, y, -peelPlanes(p, o, pose)[0].w));
+          ++onCutEdges;
+        }
         kept += half[i];
       }
     REQUIRE(kept > 0);
+    REQUIRE(onCutEdges <= 2);
   }
 }
 

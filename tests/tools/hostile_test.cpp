@@ -75,7 +75,7 @@ TEST_CASE("hostile: numbers are parsed with range checks, conflicting options re
   refused("render --threads 100000" + o, out, "--threads");
   refused("crosscheck --threads 257" + o, out, "--threads");
   refused("render --triangles 67108864" + o, out, "--triangles"); // 2^26, once documented
-  refused("render --mesh x.off --triangles 1000" + o, out, "--mesh excludes --triangles");
+  refused("render --mesh x.off --triangles 4000" + o, out, "--mesh excludes --triangles");
   refused("crosscheck --mesh x.off --scene y.toml" + o, out, "--mesh excludes --scene");
   refused("crosscheck --against embree --gl-driver softpipe" + o, out, "--gl-driver");
   refused("crosscheck --against embree,vulkan" + o, out, "--against");

@@ -21,6 +21,7 @@
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
 #include <rtb/keystone.h>
+#include <rtb/phantom.h>
 #include <rtb/render.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -329,6 +330,21 @@ Command addTexture(CLI::App& app) {
           }};
 }
 
+Command addPhantom(CLI::App& app) {
+  auto req = std::make_shared<rtb::PhantomRequest>();
+  CLI::App* cmd = app.add_subcommand(
+      "phantom", "Build the mummy from its CT scan (or a labelled volume) and write it out");
+  cmd->add_option("--out", req->out, "Output directory (default: phantom)");
+  cmd->add_option("--volume", req->volume,
+                  "A labelled volume (NRRD with 3D Slicer's segment fields) to build from");
+  cmd->add_option("--triangles", req->triangles, "Triangle budget (default: Table 1's 124355)")
+      ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
+  return {cmd, [req] {
+            std::cout << rtb::runPhantom(*req).summary << "\n";
+            return 0;
+          }};
+}
+
 // Runs a command, turning what it throws into the exit codes of the header.
 int runReporting(const Command& c) {
   try {
@@ -351,8 +367,8 @@ int runReporting(const Command& c) {
 int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
-  const Command commands[] = {addExplain(app), addRender(app),   addCrosscheck(app),
-                              addBench(app),   addKeystone(app), addTexture(app)};
+  const Command commands[] = {addExplain(app),  addRender(app),  addCrosscheck(app), addBench(app),
+                              addKeystone(app), addTexture(app), addPhantom(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

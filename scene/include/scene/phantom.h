@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,8 @@
 
 #include <projection/viewing.h>
 #include <scene/mesh.h>
+#include <scene/photographs.h>
+#include <scene/volume.h>
 
 namespace scene {
 
@@ -36,9 +39,10 @@ enum class PhantomObject {
 };
 inline constexpr int kPhantomObjects = 11;
 inline constexpr uint64_t kPaperTriangles = 124355;
-// The phantom budgets accepted (phantom_triangles, rtb --triangles): 2^24 triangles take
-// about 2.7 GB to generate and draw (about 160 bytes a triangle).
-inline constexpr uint64_t kMinPhantomTriangles = 64;
+// The phantom budgets accepted (phantom_triangles, rtb --triangles). Under 2000 the
+// objects' pieces (24 vertebrae, 24 ribs, ...) cannot all be made small enough; 2^24
+// triangles take minutes to build and about 2.7 GB to draw.
+inline constexpr uint64_t kMinPhantomTriangles = 2000;
 inline constexpr uint64_t kMaxPhantomTriangles = uint64_t(1) << 24;
 
 struct Material {
@@ -60,15 +64,40 @@ std::optional<PhantomObject> parsePhantomObject(std::string_view name);
 
 struct Phantom {
   std::array<Mesh, kPhantomObjects> meshes; // indexed by PhantomObject
-  std::vector<glm::vec2> linenUvs;          // per vertex of the linen, for the woven texture
+  // The outer layer as it is drawn textured: the linen's vertices split between the
+  // photographs' views (scene/photographs.h), texture coordinates into `photographs`.
+  TexturedMesh linenTextured;
+  std::vector<uint32_t> photographs; // the composite: kCompositeSize^2, packRgba8, bottom-up
   const Mesh& operator[](PhantomObject o) const { return meshes[static_cast<size_t>(o)]; }
   uint64_t triangles() const;
 };
 
-// The phantom with about `totalTriangles` triangles, shared among the objects in the
-// proportions of Table 1. At the paper's budget every object is within 1 % of its count
-// (closed meshes have an even number of triangles, so odd counts cannot be exact).
-Phantom makePhantom(uint64_t totalTriangles = kPaperTriangles);
+// What building the phantom took and made.
+struct PhantomReport {
+  bool fromCache = false;
+  double scanSeconds = 0, surfaceSeconds = 0, decimateSeconds = 0; // seconds of work, summed
+  double photographSeconds = 0;
+  std::array<uint64_t, kPhantomObjects> fullTriangles{}; // the surfaces before decimation
+  std::array<int, kPhantomObjects> supersample{};        // how much finer than the voxels
+  std::array<int, kPhantomObjects> subdivisions{};       // Loop steps before decimation
+};
+
+// The phantom from a labelled volume (scene/volume.h): per object, the iso-surface of
+// its region (scene/surfaces.h), fine enough (supersampled up to 4 times, then Loop
+// subdivided) to be at least 3 times its budget where it can, decimated to its share of
+// `totalTriangles` in the proportions of Table 1. At the paper's budget every object is
+// within 1 % of its count (closed meshes have an even number of triangles; a closed
+// piece keeps 4 at least). Throws std::runtime_error where OpenMesh refuses a face.
+Phantom buildPhantom(const Volume& volume, uint64_t totalTriangles,
+                     PhantomReport* report = nullptr);
+
+// buildPhantom(makeScan(), totalTriangles), through the cache: a file per budget in
+// phantomCacheDir(), keyed by kScanVersion, the scan's grid and the budget; built and
+// written there when it is missing or does not check (docs/scene.md).
+Phantom makePhantom(uint64_t totalTriangles = kPaperTriangles, PhantomReport* report = nullptr);
+
+// $RTB_CACHE_DIR (set and empty: no cache), else $XDG_CACHE_HOME/rtb, else ~/.cache/rtb.
+std::filesystem::path phantomCacheDir();
 
 // The linen's woven texture, RGBA8 packed as raster::packRgba8, rows bottom-up.
 std::vector<uint32_t> wovenTexture(int size = 256);
