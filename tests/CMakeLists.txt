@@ -41,10 +41,18 @@ set_target_properties(rtb_tests PROPERTIES RTB_TEST_CODE ON)
 add_dependencies(rtb_tests rtb)
 # -w NoTests: a CTest entry whose name matches no test case (a name with a ";" is split
 # by CMake) fails instead of passing with nothing run.
-# RTB_CACHE_DIR: the tests share one phantom cache in the build tree (a test that builds
-# the phantom from scratch says so and bypasses it).
+# RTB_CACHE_DIR: the tests share one phantom cache, by default one for every build of
+# this source tree (build/phantom-cache), so that the sanitizer build's tests draw the
+# phantoms the release build's tests made (building them under ASan takes minutes each:
+# OpenMesh's decimation). Tests that build the phantom from scratch bypass it.
+set(RTB_TEST_CACHE_DIR "${PROJECT_SOURCE_DIR}/build/phantom-cache" CACHE PATH
+    "The phantom cache the tests share")
 catch_discover_tests(rtb_tests EXTRA_ARGS -w NoTests
-                     PROPERTIES ENVIRONMENT "RTB_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+                     PROPERTIES ENVIRONMENT "RTB_CACHE_DIR=${RTB_TEST_CACHE_DIR}")
+# Under the sanitizers, the from-scratch build runs on a coarser scan (docs/scene.md).
+if(RTB_SANITIZE)
+  target_compile_definitions(rtb_tests PRIVATE RTB_SANITIZED=1)
+endif()
 
 # The installed package, as another project uses it.
 set(RTB_CONSUMER_FLAGS "")

@@ -201,23 +201,55 @@ struct Anatomy {
   std::vector<Primitive> body = bodyParts(), face = faceParts();
   std::vector<Structure> structures; // bones and organs, in Table 1's order
 
-  double skin(dvec3 p) const {
-    double d = sdTorso(p);
+  // What of the outline can matter in the slice at y: the primitives within kReach of
+  // it (further ones are more than the widest blend past a point within 5 cm of the
+  // skin), and the slice's box in x and z beyond which every point is air.
+  static constexpr double kReach = 0.16;
+  struct Slice {
+    std::vector<const Primitive*> body, face, eyes;
+    bool torso = false;
+    dvec2 lo{1e9}, hi{-1e9};
+    bool outside(dvec3 p) const { return p.x < lo.x || p.x > hi.x || p.z < lo.y || p.z > hi.y; }
+  };
+  Slice slice(double y) const {
+    Slice sl;
+    auto take = [&](const Primitive& q, std::vector<const Primitive*>& into) {
+      dvec3 lo(1e9), hi(-1e9);
+      q.grow(lo, hi);
+      if (y < lo.y - kReach || y > hi.y + kReach)
+        return;
+      into.push_back(&q);
+      sl.lo = glm::min(sl.lo, dvec2(lo.x, lo.z)), sl.hi = glm::max(sl.hi, dvec2(hi.x, hi.z));
+    };
     for (const Primitive& q : body)
-      d = smin(d, q.eval(p), 0.022);
+      take(q, sl.body);
     for (const Primitive& q : face)
-      d = smin(d, q.eval(p), 0.006);
+      take(q, sl.face);
     for (const Primitive& q : kEyes)
-      d = std::max(d, -q.eval(p) - 0.004);
+      take(q, sl.eyes);
+    sl.torso = y > kTorso[0].y - kReach && y < std::end(kTorso)[-1].y + kReach;
+    if (sl.torso)
+      sl.lo = glm::min(sl.lo, dvec2(-0.11, 0.0)), sl.hi = glm::max(sl.hi, dvec2(0.11, 0.15));
+    sl.lo -= dvec2(0.08), sl.hi += dvec2(0.08);
+    return sl;
+  }
+  double skin(dvec3 p, const Slice& sl) const {
+    double d = sl.torso ? sdTorso(p) : 1e9;
+    for (const Primitive* q : sl.body)
+      d = smin(d, q->eval(p), 0.022);
+    for (const Primitive* q : sl.face)
+      d = smin(d, q->eval(p), 0.006);
+    for (const Primitive* q : sl.eyes)
+      d = std::max(d, -q->eval(p) - 0.004);
     return d;
   }
   // The linen's inner surface: the body merged widely (legs, arms, neck filled in).
-  double bundle(dvec3 p) const {
-    double d = sdTorso(p);
-    for (const Primitive& q : body)
-      d = smin(d, q.eval(p), 0.045);
-    for (const Primitive& q : face)
-      d = smin(d, q.eval(p), 0.006);
+  double bundle(dvec3 p, const Slice& sl) const {
+    double d = sl.torso ? sdTorso(p) : 1e9;
+    for (const Primitive* q : sl.body)
+      d = smin(d, q->eval(p), 0.045);
+    for (const Primitive* q : sl.face)
+      d = smin(d, q->eval(p), 0.006);
     return d;
   }
   // Layers of bands over p (two spiral layers, each 2 where its bands overlap) and the
@@ -426,6 +458,7 @@ Volume makeScan(const ScanParameters& sp) {
   vol.hu.assign(vol.voxels(), -1000);
   tbb::parallel_for(0, d.z, [&](int k) {
     const double y = m[3].y + k * dy;
+    const Anatomy::Slice outline = an.slice(y);
     std::vector<const Structure*> here; // structures this slice crosses
     for (const Structure& s : an.structures)
       if (y >= s.lo.y && y <= s.hi.y)
@@ -435,9 +468,9 @@ Volume makeScan(const ScanParameters& sp) {
         const dvec3 p(m[3].x + i * dx, y, m[3].z - j * dz);
         const size_t at = vol.index(i, j, k);
         const double n = noise(i, j, k, sp.noiseSeed);
-        const double s = an.skin(p);
+        const double s = outline.outside(p) ? 1.0 : an.skin(p, outline);
         if (s > 0.0) {
-          if (s > 0.05 || an.bundle(p) > Anatomy::thickness(p))
+          if (s > 0.05 || an.bundle(p, outline) > Anatomy::thickness(p))
             vol.hu[at] = static_cast<int16_t>(-1000 + 4 * n);
           else {
             vol.labels[at] = labelOf(PhantomObject::Linen);

@@ -104,12 +104,26 @@ void writeLabels(const Volume& v, const std::filesystem::path& path) {
 }
 
 Volume readLabelVolume(const std::string& path) {
+  return parseLabelVolume(projection::readInputFile(path, "volume file", kMaxVolumeFileBytes),
+                          path);
+}
+
+Volume parseLabelVolume(std::string bytes, const std::string& path) {
   auto fail = [&](const std::string& field, const std::string& why) {
     return projection::InputError(path, 0, field, why);
   };
-  std::string bytes = projection::readInputFile(path, "volume file", size_t(1) << 31);
   if (bytes.compare(0, 7, "NRRD000") != 0)
     throw fail("", "not a NRRD file (it must begin with \"NRRD000\")");
+  // Only what is in this file: a header naming a detached data file is refused.
+  const std::string_view header = std::string_view(bytes).substr(0, bytes.find("\n\n"));
+  for (size_t at = 0, line = 1; at < header.size(); ++line) {
+    const size_t end = std::min(header.find('\n', at), header.size());
+    const std::string_view l = header.substr(at, end - at);
+    if (l.starts_with("data file:") || l.starts_with("datafile:"))
+      throw projection::InputError(path, int(line), "data file",
+                                   "a detached data file is not read (attach the data)");
+    at = end + 1;
+  }
   // The header first (Teem reads it without the data), so that its sizes are checked
   // before anything is allocated for them.
   auto open = [&] {

@@ -233,6 +233,9 @@ TEST_CASE("bad labelled volumes are one input error each", "[scene][scan]") {
   refused(s.write("short.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: "
                                 "raw\nSegment0_Name:=skull\nSegment0_LabelValue:=1\n\nab"),
           "data");
+  refused(s.write("detached.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n"
+                                   "encoding: raw\ndata file: /etc/hostname\n\n"),
+          "detached");
   {
     Volume w = v;
     w.segments.erase(w.segments.begin() + 7); // liver unnamed
@@ -253,7 +256,17 @@ TEST_CASE("bad labelled volumes are one input error each", "[scene][scan]") {
     writeLabels(w, s.dir / "border.seg.nrrd");
     refused((s.dir / "border.seg.nrrd").string(), "reaches the border");
   }
-  // The command line: exit 2, one line, nothing written.
+  // The command line builds from a good one (not writing the scan) ...
+  const testutil::Run ok = testutil::rtb("phantom --volume \"" + good + "\" --out \"" +
+                                         (s.dir / "built").string() + "\"");
+  INFO(ok.err);
+  REQUIRE(ok.exitCode == 0);
+  for (const char* f : {"skull.off", "linen.off", "photographs.png", "photograph_left.png",
+                        "cameras.toml", "phantom.json"})
+    REQUIRE(std::filesystem::exists(s.dir / "built" / f));
+  REQUIRE(!std::filesystem::exists(s.dir / "built" / "volume.nrrd"));
+  REQUIRE(loadMesh((s.dir / "built" / "linen.off").string()).triangles() > 0);
+  // ... and refuses a bad one: exit 2, one line, nothing written.
   const testutil::Run r =
       testutil::rtb("phantom --volume \"" + (s.dir / "border.seg.nrrd").string() + "\" --out \"" +
                     (s.dir / "out").string() + "\"");
@@ -265,6 +278,22 @@ TEST_CASE("bad labelled volumes are one input error each", "[scene][scan]") {
 
 TEST_CASE("the phantom builds from scratch as it is cached, from surfaces well above Table 1",
           "[scene][scan]") {
+#ifdef RTB_SANITIZED
+  // Under ASan, OpenMesh's decimation of the full scan takes many minutes: the same
+  // build, every stage of it, on a scan a third as fine, without the comparisons that
+  // need the full one (the release build's run of this test makes them).
+  ScanParameters coarse;
+  coarse.dims = {44, 44, 164};
+  const Volume small = makeScan(coarse);
+  REQUIRE_NOTHROW(checkVolume(small, "coarse scan"));
+  const Phantom fresh = buildPhantom(small, 20000);
+  for (const PhantomObjectInfo& info : phantomObjects()) {
+    INFO(info.name);
+    REQUIRE(closedAndOriented(fresh[info.object]));
+  }
+  REQUIRE(std::abs(double(fresh.triangles()) - 20000.0) < 200.0);
+  REQUIRE(selfCrossings(fresh[PhantomObject::Linen]) == 0);
+#else
   PhantomReport report;
   const Phantom fresh = buildPhantom(scan(), kPaperTriangles, &report);
   const Phantom cached = makePhantom(kPaperTriangles); // the cache's, or built and written
@@ -279,6 +308,7 @@ TEST_CASE("the phantom builds from scratch as it is cached, from surfaces well a
   REQUIRE(fresh.linenTextured.uvs == cached.linenTextured.uvs);
   // The linen does not pass through itself.
   REQUIRE(selfCrossings(fresh[PhantomObject::Linen]) == 0);
+#endif
 }
 
 TEST_CASE("the linen crossing itself is found", "[scene][scan]") {
@@ -351,26 +381,35 @@ TEST_CASE("the textured Table 1 phantom reproduces the frontal photograph", "[sc
   const std::vector<uint32_t> prim = raster::resolvePrimitive(fb);
   const uint32_t backdrop =
       raster::packRgba8(kPhotoBackground.r, kPhotoBackground.g, kPhotoBackground.b, 255);
-  double se = 0.0;
-  size_t n = 0;
+  // Over both silhouettes, and over the pixels whose triangle takes the frontal view (the
+  // others sample a lateral photograph, lit from its own camera).
+  double se[2] = {0, 0};
+  size_t n[2] = {0, 0};
   for (int y = 0; y < cam.rect.w; ++y)
     for (int x = 0; x < cam.rect.z; ++x) {
       const int row = kCompositeSize - 1 - (cam.rect.y + (cam.rect.w - 1 - y));
       const uint32_t photo = ph.photographs[size_t(row) * kCompositeSize + cam.rect.x + x];
       const size_t at = size_t(y) * cam.rect.z + x;
       if (photo == backdrop || prim[at] == raster::kNoPrimitive)
-        continue; // inside both silhouettes
+        continue;
+      const bool frontal = ph.linenTextured.view[prim[at]] == 0;
       for (int c = 0; c < 3; ++c) {
         const double e = double(rgba[4 * at + c]) - double((photo >> (8 * c)) & 0xFF);
-        se += e * e;
+        se[0] += e * e;
+        se[1] += frontal ? e * e : 0.0;
       }
-      ++n;
+      ++n[0];
+      n[1] += frontal;
     }
-  const double psnr = 10.0 * std::log10(255.0 * 255.0 / (se / (3.0 * n)));
-  INFO("PSNR " << psnr << " dB over " << n << " pixels");
-  WARN("textured Table 1 phantom against the frontal photograph: PSNR " << psnr << " dB");
-  REQUIRE(n > 100000);
+  const double psnr = 10.0 * std::log10(255.0 * 255.0 / (se[0] / (3.0 * n[0])));
+  const double psnrFrontal = 10.0 * std::log10(255.0 * 255.0 / (se[1] / (3.0 * n[1])));
+  WARN("textured Table 1 phantom against the frontal photograph: PSNR "
+       << psnr << " dB over " << n[0] << " pixels, " << psnrFrontal << " dB over the " << n[1]
+       << " of triangles that take the frontal view");
+  REQUIRE(n[0] > 100000);
+  REQUIRE(n[1] > n[0] / 2);
   REQUIRE(psnr >= 24.0);
+  REQUIRE(psnrFrontal >= 30.0);
 }
 
 TEST_CASE("Loop subdivision and decimation keep a mesh closed", "[scene][scan]") {

@@ -95,6 +95,8 @@ PhantomResult runPhantom(const PhantomRequest& req) {
     scene::writeRgba8(outputs.temp("photograph_" + c.name + ".png"), c.rect.z, c.rect.w,
                       rgbaOf(c.rect.x, c.rect.y, c.rect.z, c.rect.w));
   std::ofstream(outputs.temp("cameras.toml")) << scene::camerasToml(scene::photoCameras());
+  j["surfaces_thread_s"] = report.surfaceSeconds; // summed over the objects' threads
+  j["decimation_thread_s"] = report.decimateSeconds;
   j["photographs_s"] = report.photographSeconds;
   j["triangles"] = ph.triangles();
   summary += fmt::format("  total      {:>7} triangles (budget {})", ph.triangles(), req.triangles);

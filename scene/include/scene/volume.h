@@ -54,7 +54,7 @@ struct ScanParameters {
   uint32_t noiseSeed = 20020; // the scanner noise (a few Hounsfield units)
 };
 // Raised whenever the scan or the surfaces built from it change: part of the cache key.
-inline constexpr int kScanVersion = 1;
+inline constexpr int kScanVersion = 2;
 
 // The child mummy in today's body frame (scene/phantom.h), deterministic for the
 // parameters: skull with orbits and jaw, 24 vertebrae, sacrum and hip bones, 12 pairs of
@@ -75,7 +75,11 @@ void writeLabels(const Volume& volume, const std::filesystem::path& path);
 // not a NRRD file, a header Teem cannot read, a wrong dimension or type, more than
 // kMaxVolumeVoxels voxels, no labels named, a Table 1 object without a label, a label
 // without voxels.
+// A header naming a detached data file is refused: only what is in the file is read.
 inline constexpr size_t kMaxVolumeVoxels = size_t(1) << 28;
+inline constexpr size_t kMaxVolumeFileBytes = size_t(1) << 31;
 Volume readLabelVolume(const std::string& path);
+// The same on the file's bytes (`name` is used in errors).
+Volume parseLabelVolume(std::string bytes, const std::string& name);
 
 } // namespace scene
