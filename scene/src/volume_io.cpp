@@ -2,6 +2,7 @@
 //
 // Body frame from the file's space: LPS millimetres (or RAS, turned to LPS) to body
 // metres is x = L, y = S, z = -P (the body lies on its back, its front up).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -114,15 +115,79 @@ Volume parseLabelVolume(std::string bytes, const std::string& path) {
   };
   if (bytes.compare(0, 7, "NRRD000") != 0)
     throw fail("", "not a NRRD file (it must begin with \"NRRD000\")");
-  // Only what is in this file: a header naming a detached data file is refused.
-  const std::string_view header = std::string_view(bytes).substr(0, bytes.find("\n\n"));
+  // The header, line by line, before Teem sees it: Teem's parser copies some values into
+  // fixed buffers (a long "type:" overflowed its stack under the fuzzer), so every line is
+  // checked here against what a labelled volume needs. Only the fields below, each value
+  // of at most kMaxValue printable characters; key/value pairs ("key:=value") with
+  // printable keys and values of bounded length; comments. A detached data file is
+  // refused: only what is in this file is read.
+  constexpr size_t kMaxWord = 40, kMaxValue = 600, kMaxKeyValue = 4096;
+  static const char* const kFields[] = {"type",
+                                        "dimension",
+                                        "sizes",
+                                        "encoding",
+                                        "endian",
+                                        "space",
+                                        "space dimension",
+                                        "space directions",
+                                        "space origin",
+                                        "space units",
+                                        "kinds",
+                                        "spacings",
+                                        "labels",
+                                        "units",
+                                        "content",
+                                        "centers",
+                                        "centerings",
+                                        "thicknesses",
+                                        "measurement frame",
+                                        "axis mins",
+                                        "axis maxs",
+                                        "min",
+                                        "max",
+                                        "old min",
+                                        "old max",
+                                        "sample units"};
+  const size_t headerEnd = bytes.find("\n\n");
+  if (headerEnd == std::string::npos)
+    throw fail("header", "the header does not end (no empty line before the data)");
+  const std::string_view header = std::string_view(bytes).substr(0, headerEnd);
   for (size_t at = 0, line = 1; at < header.size(); ++line) {
     const size_t end = std::min(header.find('\n', at), header.size());
     const std::string_view l = header.substr(at, end - at);
-    if (l.starts_with("data file:") || l.starts_with("datafile:"))
-      throw projection::InputError(path, int(line), "data file",
-                                   "a detached data file is not read (attach the data)");
     at = end + 1;
+    auto bad = [&](const std::string& why) {
+      return projection::InputError(path, int(line), "header", why);
+    };
+    for (char c : l)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+        throw bad("a control character in the header");
+    if (line == 1 || l.empty() || l.front() == '#')
+      continue;
+    // A field: one of kFields, then ": " (whatever follows, ":=" included, is its value).
+    const size_t colon = l.find(": ");
+    const std::string_view name = colon == std::string_view::npos ? l : l.substr(0, colon);
+    const bool field = colon != std::string_view::npos &&
+                       std::find(std::begin(kFields), std::end(kFields), name) != std::end(kFields);
+    if (!field) {
+      if (name == "data file" || name == "datafile")
+        throw projection::InputError(path, int(line), "data file",
+                                     "a detached data file is not read (attach the data)");
+      const size_t kv = l.find(":=");
+      if (kv == std::string_view::npos || kv == 0 || l.size() > kMaxKeyValue)
+        throw bad(fmt::format("neither a field of a labelled volume nor a key/value pair of at "
+                              "most {} characters: {}",
+                              kMaxKeyValue, projection::quote(l)));
+      continue;
+    }
+    // Words (a type, an encoding, a space) are short; lists of numbers may be longer.
+    const bool words = name == "type" || name == "encoding" || name == "endian" ||
+                       name == "space" || name == "kinds" || name == "centers" ||
+                       name == "centerings" || name == "space units" || name == "units";
+    const size_t most = words ? kMaxWord : kMaxValue;
+    if (l.size() - colon - 2 > most)
+      throw bad(fmt::format("the value of {} is longer than {} characters", projection::quote(name),
+                            most));
   }
   // The header first (Teem reads it without the data), so that its sizes are checked
   // before anything is allocated for them.

@@ -19,8 +19,14 @@ for name in mesh site scene matrix raster volume; do
   mkdir -p "$out/corpus"
   dict=()
   [ -f "tests/fuzz/$name.dict" ] && dict=(-dict="tests/fuzz/$name.dict")
-  if build/fuzz/tests/fuzz/${name}_fuzzer -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$out/" "${dict[@]}" "$out/corpus" \
+  # Teem leaks its zlib state when a gzip stream fails to decode (_nrrdGzOpen): the one
+  # check the volume target goes without (docs/conventions.md, "Hostile input and fuzzing").
+  leaks=()
+  [ "$name" = volume ] && leaks=(-detect_leaks=0)
+  asan=${ASAN_OPTIONS:-}
+  [ "$name" = volume ] && asan=detect_leaks=0
+  if ASAN_OPTIONS=$asan build/fuzz/tests/fuzz/${name}_fuzzer -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$out/" "${leaks[@]}" "${dict[@]}" "$out/corpus" \
     "tests/fuzz/corpus/$name" >"$out/log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$out/log" | grep -o '[0-9]*$' || echo "?")
     echo "fuzz: $name: $runs inputs in ${seconds} s, no failures"
