@@ -53,7 +53,11 @@ glm::dmat4 PhotoCamera::clipFromBody() const {
 }
 
 glm::dvec2 PhotoCamera::textureCoordinate(const glm::dvec3& p) const {
-  const glm::dvec4 c = clipFromBody() * glm::dvec4(p, 1.0);
+  return textureCoordinate(p, clipFromBody());
+}
+
+glm::dvec2 PhotoCamera::textureCoordinate(const glm::dvec3& p, const glm::dmat4& clip) const {
+  const glm::dvec4 c = clip * glm::dvec4(p, 1.0);
   const glm::dvec2 ndc = glm::dvec2(c) / c.w;
   // Picture pixels from its bottom-left, then the composite's (rows bottom-up).
   const double x = rect.x + (ndc.x * 0.5 + 0.5) * rect.z;
@@ -172,6 +176,9 @@ TexturedMesh projectTexture(const Mesh& mesh, const std::array<PhotoCamera, kPho
   TexturedMesh out;
   out.view.resize(mesh.triangles());
   std::map<std::pair<uint32_t, uint8_t>, uint32_t> copies; // (vertex, view) -> new vertex
+  std::array<glm::dmat4, kPhotoViews> clip;
+  for (int v = 0; v < kPhotoViews; ++v)
+    clip[v] = cameras[v].clipFromBody();
   for (size_t t = 0; t < mesh.triangles(); ++t) {
     const uint32_t* idx = &mesh.indices[3 * t];
     const dvec3 a(mesh.positions[idx[0]]), b(mesh.positions[idx[1]]), c(mesh.positions[idx[2]]);
@@ -191,7 +198,7 @@ TexturedMesh projectTexture(const Mesh& mesh, const std::array<PhotoCamera, kPho
         out.mesh.normals.push_back(mesh.normals[idx[k]]);
         out.source.push_back(idx[k]);
         out.uvs.push_back(
-            glm::vec2(cameras[best].textureCoordinate(dvec3(mesh.positions[idx[k]]))));
+            glm::vec2(cameras[best].textureCoordinate(dvec3(mesh.positions[idx[k]]), clip[best])));
       }
       out.mesh.indices.push_back(it->second);
     }

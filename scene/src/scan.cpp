@@ -233,25 +233,22 @@ struct Anatomy {
     sl.lo -= dvec2(0.08), sl.hi += dvec2(0.08);
     return sl;
   }
-  double skin(dvec3 p, const Slice& sl) const {
+  // The outline with the body's parts blended over `blend` metres, the face's over 6 mm,
+  // the eyes set in or not.
+  double outline(dvec3 p, const Slice& sl, double blend, bool eyes) const {
     double d = sl.torso ? sdTorso(p) : 1e9;
     for (const Primitive* q : sl.body)
-      d = smin(d, q->eval(p), 0.022);
+      d = smin(d, q->eval(p), blend);
     for (const Primitive* q : sl.face)
       d = smin(d, q->eval(p), 0.006);
-    for (const Primitive* q : sl.eyes)
-      d = std::max(d, -q->eval(p) - 0.004);
+    if (eyes)
+      for (const Primitive* q : sl.eyes)
+        d = std::max(d, -q->eval(p) - 0.004);
     return d;
   }
+  double skin(dvec3 p, const Slice& sl) const { return outline(p, sl, 0.022, true); }
   // The linen's inner surface: the body merged widely (legs, arms, neck filled in).
-  double bundle(dvec3 p, const Slice& sl) const {
-    double d = sl.torso ? sdTorso(p) : 1e9;
-    for (const Primitive* q : sl.body)
-      d = smin(d, q->eval(p), 0.045);
-    for (const Primitive* q : sl.face)
-      d = smin(d, q->eval(p), 0.006);
-    return d;
-  }
+  double bundle(dvec3 p, const Slice& sl) const { return outline(p, sl, 0.045, false); }
   // Layers of bands over p (two spiral layers, each 2 where its bands overlap) and the
   // pads; the linen's thickness there.
   static int bandLayers(dvec3 p) { return linenBands(p).layers; }

@@ -221,7 +221,8 @@ Mesh isoSurface(const Volume& v, PhantomObject o, int s) {
         if (inRegion(o, v.labels[v.index(i, j, k)]))
           lo = glm::min(lo, ivec3(i, j, k)), hi = glm::max(hi, ivec3(i, j, k));
   if (hi.x < 0)
-    throw std::runtime_error(fmt::format("scene: no voxels for {}", 0));
+    throw std::runtime_error(
+        fmt::format("scene: no voxels for {}", phantomObjects()[static_cast<size_t>(o)].name));
   constexpr int kMargin = 3;
   lo -= kMargin, hi += kMargin;
   const ivec3 n = hi - lo + 1;

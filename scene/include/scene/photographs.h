@@ -37,6 +37,8 @@ struct PhotoCamera {
   // Where a body point lands in the composite: texture coordinates (s right, t up, in
   // [0, 1] over the whole composite), the raster's convention.
   glm::dvec2 textureCoordinate(const glm::dvec3& p) const;
+  // The same with clipFromBody() given (computed once for many points).
+  glm::dvec2 textureCoordinate(const glm::dvec3& p, const glm::dmat4& clipFromBody) const;
 };
 
 // The three cameras: 2.2 m from the body, the frontal one above its front (z), the
