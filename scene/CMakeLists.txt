@@ -22,7 +22,9 @@ add_library(scene
   src/scan.cpp
   src/volume_io.cpp
   src/surfaces.cpp
-  src/photographs.cpp)
+  src/photographs.cpp
+  src/lod.cpp
+  src/calibration.cpp)
 target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scene

@@ -21,6 +21,7 @@ add_executable(rtb_tests
   scene/mesh_test.cpp
   scene/phantom_test.cpp
   scene/scan_test.cpp
+  scene/lod_test.cpp
   scene/scene_file_test.cpp
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
@@ -29,11 +30,12 @@ add_executable(rtb_tests
   tools/keystone_cli_test.cpp
   tools/explain_test.cpp
   tools/hostile_test.cpp
-  tools/render_test.cpp)
+  tools/render_test.cpp
+  tools/lod_cli_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
-                                        PkgConfig::OpenImageIO TBB::tbb embree)
+                                        PkgConfig::OpenImageIO TBB::tbb embree OpenMeshCore)
 target_compile_definitions(rtb_tests PRIVATE
   RTB_EXECUTABLE="$<TARGET_FILE:rtb>"
   RTB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

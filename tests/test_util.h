@@ -4,11 +4,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <scene/mesh.h>
 
 namespace testutil {
 
@@ -58,6 +62,18 @@ inline Run rtb(const std::string& args, const std::string& env = "") {
   r.out = slurp(s.dir / "stdout");
   r.err = slurp(s.dir / "stderr");
   return r;
+}
+
+// Each directed edge once and its reverse once: closed, manifold, consistently oriented.
+inline bool closedAndOriented(const scene::Mesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (size_t t = 0; t < m.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k)
+      ++edges[{m.indices[t + k], m.indices[t + (k + 1) % 3]}];
+  for (const auto& [e, n] : edges)
+    if (n != 1 || !edges.count({e.second, e.first}))
+      return false;
+  return true;
 }
 
 } // namespace testutil

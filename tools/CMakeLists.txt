@@ -1,4 +1,7 @@
 # rtb: the testbed's command-line program (sub-commands in rtb/, one file each).
+# cairo draws the figure sheets and plots (rtb/sheet.h), through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(Cairo REQUIRED IMPORTED_TARGET cairo)
 add_library(rtb_commands STATIC
   rtb/explain.cpp
   rtb/render.cpp
@@ -6,11 +9,13 @@ add_library(rtb_commands STATIC
   rtb/bench.cpp
   rtb/keystone.cpp
   rtb/outputs.cpp
-  rtb/phantom.cpp)
+  rtb/phantom.cpp
+  rtb/lod.cpp
+  rtb/sheet.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
   PUBLIC projection raster scene reference bench_harness nlohmann_json::nlohmann_json
-  PRIVATE rtb_options fmt::fmt)
+  PRIVATE rtb_options fmt::fmt PkgConfig::Cairo)
 
 add_executable(rtb rtb/main.cpp)
 target_link_libraries(rtb PRIVATE rtb_commands rtb_options CLI11::CLI11 fmt::fmt TBB::tbb)

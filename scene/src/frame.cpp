@@ -1,6 +1,8 @@
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
+#include <raster/framebuffer.h>
 #include <scene/frame.h>
 
 namespace scene {
@@ -130,6 +132,77 @@ FrameSpec withSite(const FrameSpec& frame, const projection::Site& site) {
     throw std::invalid_argument("scene::withSite: the site has another window");
   light(f);
   return f;
+}
+
+namespace {
+
+FrameItem* linenItem(FrameSpec& f) {
+  const Phantom* ph = f.instance ? f.instance->phantom.get() : nullptr;
+  if (!ph)
+    return nullptr;
+  const std::string_view name = phantomObjects()[size_t(PhantomObject::Linen)].name;
+  for (FrameItem& it : f.items)
+    if (it.name == name && it.uvs)
+      return &it;
+  return nullptr;
+}
+
+} // namespace
+
+uint64_t outerLayerTriangles(const FrameSpec& f) {
+  FrameItem* it = linenItem(const_cast<FrameSpec&>(f));
+  return it ? it->mesh->triangles() : 0;
+}
+
+void setOuterLayer(FrameSpec& f, uint64_t triangles) {
+  FrameItem* it = linenItem(f);
+  if (!it)
+    throw std::invalid_argument("scene::setOuterLayer: the frame has no phantom linen");
+  const Phantom& ph = *f.instance->phantom;
+  const Mesh& linen = ph[PhantomObject::Linen];
+  if (triangles > linen.triangles())
+    throw std::invalid_argument("scene::setOuterLayer: more triangles than the full linen");
+  if (triangles == linen.triangles()) {
+    it->mesh = &ph.linenTextured.mesh;
+    it->uvs = &ph.linenTextured.uvs;
+  } else {
+    auto tm = std::make_shared<const TexturedMesh>(
+        reprojectedTexture(meshAtLevel(linen, ph.linenChain, triangles), photoCameras()));
+    it->mesh = &tm->mesh;
+    it->uvs = &tm->uvs;
+    f.owned.push_back(tm);
+  }
+  renumber(f);
+}
+
+LodChoice adaptOuterLayer(FrameSpec& f, double targetFps, const raster::RasterOptions& options,
+                          int frames) {
+  FrameItem* it = linenItem(f);
+  if (!it)
+    throw std::invalid_argument("scene::adaptOuterLayer: the frame has no phantom linen");
+  const Mesh& linen = (*f.instance->phantom)[PhantomObject::Linen];
+  raster::Rasterizer rz(options);
+  raster::Framebuffer fb(f.width, f.height);
+  const raster::ClearValues clear{};
+  std::vector<LodTiming> levels;
+  for (uint64_t n : lodLadder(linen.triangles())) {
+    setOuterLayer(f, n);
+    const std::vector<raster::DrawCall> draws = drawCalls(f);
+    rz.draw(fb, draws, clear); // warm-up
+    std::vector<double> ms;
+    for (int k = 0; k < std::max(1, frames); ++k) {
+      const auto t = std::chrono::steady_clock::now();
+      rz.draw(fb, draws, clear);
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+    }
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    levels.push_back({outerLayerTriangles(f), ms[ms.size() / 2]});
+  }
+  LodChoice c = chooseLod(std::move(levels), targetFps);
+  setOuterLayer(f, c.levels[c.chosen].triangles);
+  f.lod = c;
+  return c;
 }
 
 std::vector<raster::DrawCall> drawCalls(const FrameSpec& f) {

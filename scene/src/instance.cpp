@@ -42,6 +42,22 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
     }
   if (needPhantom)
     inst.phantom = std::make_unique<Phantom>(makePhantom(scene.phantomTriangles));
+  if (scene.lodTriangles > 0) {
+    const std::string key = "lod_triangles";
+    auto bad = [&](const std::string& why) {
+      throw projection::InputError(scene.file, scene.lines.count(key) ? scene.lines.at(key) : 0,
+                                   key, why);
+    };
+    if (!inst.phantom)
+      bad("the level of detail is the phantom's linen, and the scene has no phantom object");
+    const Mesh& linen = (*inst.phantom)[PhantomObject::Linen];
+    if (scene.lodTriangles > linen.triangles())
+      bad(fmt::format("{} is above the full linen's {} triangles (phantom_triangles = {})",
+                      scene.lodTriangles, linen.triangles(), scene.phantomTriangles));
+    if (scene.lodTriangles < linen.triangles())
+      inst.outerLayer = std::make_unique<TexturedMesh>(reprojectedTexture(
+          meshAtLevel(linen, inst.phantom->linenChain, scene.lodTriangles), photoCameras()));
+  }
   const glm::dmat4 turn = turntable(w, scene.turntableDeg);
   PhantomPose pose;
   pose.lateral = scene.lateral;
@@ -76,8 +92,9 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
       for (const glm::dvec4& plane : peelPlanes(*inst.phantom, *sm.phantom, pose))
         item.planes.push_back(plane * bodyFromObject);
       if (*sm.phantom == PhantomObject::Linen) { // drawn with the photographs
-        item.mesh = &inst.phantom->linenTextured.mesh;
-        item.uvs = &inst.phantom->linenTextured.uvs;
+        const TexturedMesh& tm = inst.outerLayer ? *inst.outerLayer : inst.phantom->linenTextured;
+        item.mesh = &tm.mesh;
+        item.uvs = &tm.uvs;
       }
     } else {
       item.name = sm.file;

@@ -39,6 +39,8 @@ uint64_t shareOf(const PhantomObjectInfo& info, uint64_t total) {
 // The cache: one file per budget, checked by a hash of its bytes; anything wrong with
 // it (missing, short, another version, a bad hash) and the phantom is built again.
 constexpr char kCacheMagic[] = "rtb phantom cache\n";
+// What the cache holds besides the scan's version: 2 added the linen's progressive chain.
+constexpr uint32_t kCacheFormat = 2;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -49,8 +51,8 @@ uint64_t fnv1a(const char* p, size_t n) {
 
 std::string cacheName(uint64_t total) {
   const ScanParameters sp;
-  return fmt::format("phantom-v{}-{}x{}x{}-{}.bin", kScanVersion, sp.dims.x, sp.dims.y, sp.dims.z,
-                     total);
+  return fmt::format("phantom-v{}c{}-{}x{}x{}-{}.bin", kScanVersion, kCacheFormat, sp.dims.x,
+                     sp.dims.y, sp.dims.z, total);
 }
 
 template <class T>
@@ -66,6 +68,7 @@ void putAll(std::string& out, const std::vector<T>& v) {
 std::string serialise(const Phantom& ph, uint64_t total) {
   std::string out(kCacheMagic);
   put(out, static_cast<uint32_t>(kScanVersion));
+  put(out, kCacheFormat);
   put(out, total);
   for (const Mesh& m : ph.meshes) {
     putAll(out, m.positions);
@@ -77,6 +80,8 @@ std::string serialise(const Phantom& ph, uint64_t total) {
   putAll(out, ph.linenTextured.view);
   putAll(out, ph.linenTextured.source);
   putAll(out, ph.photographs);
+  putAll(out, ph.silhouettes);
+  putAll(out, ph.linenChain.collapses);
   put(out, fnv1a(out.data(), out.size()));
   return out;
 }
@@ -107,11 +112,13 @@ std::optional<Phantom> deserialise(const std::string& in, uint64_t total) {
     at += n * sizeof(v[0]);
     return true;
   };
-  uint32_t version;
+  uint32_t version, format;
   uint64_t budget;
-  if (!get(version) || version != kScanVersion || !get(budget) || budget != total)
+  if (!get(version) || version != kScanVersion || !get(format) || format != kCacheFormat ||
+      !get(budget) || budget != total)
     return std::nullopt;
   Phantom ph;
+  ph.budget = total;
   for (Mesh& m : ph.meshes) {
     if (!getAll(m.positions) || !getAll(m.indices) || m.indices.size() % 3 != 0)
       return std::nullopt;
@@ -122,12 +129,14 @@ std::optional<Phantom> deserialise(const std::string& in, uint64_t total) {
   }
   TexturedMesh& tm = ph.linenTextured;
   if (!getAll(tm.mesh.positions) || !getAll(tm.mesh.indices) || !getAll(tm.uvs) ||
-      !getAll(tm.view) || !getAll(tm.source) || !getAll(ph.photographs) || at != end)
+      !getAll(tm.view) || !getAll(tm.source) || !getAll(ph.photographs) ||
+      !getAll(ph.silhouettes) || !getAll(ph.linenChain.collapses) || at != end)
     return std::nullopt;
   const Mesh& linen = ph[PhantomObject::Linen];
   if (tm.uvs.size() != tm.mesh.positions.size() || tm.source.size() != tm.mesh.positions.size() ||
       tm.view.size() != tm.mesh.triangles() || tm.mesh.indices.size() != linen.indices.size() ||
-      ph.photographs.size() != size_t(kCompositeSize) * kCompositeSize)
+      ph.photographs.size() != size_t(kCompositeSize) * kCompositeSize ||
+      ph.silhouettes.size() != ph.photographs.size())
     return std::nullopt;
   for (uint32_t i : tm.mesh.indices)
     if (i >= tm.mesh.positions.size())
@@ -135,10 +144,43 @@ std::optional<Phantom> deserialise(const std::string& in, uint64_t total) {
   for (uint32_t v : tm.source)
     if (v >= linen.positions.size())
       return std::nullopt;
+  ProgressiveChain& chain = ph.linenChain;
+  chain.vertices = static_cast<uint32_t>(linen.positions.size());
+  chain.triangles = static_cast<uint32_t>(linen.triangles());
+  if (2 * chain.collapses.size() >= chain.triangles)
+    return std::nullopt;
+  for (const Collapse& c : chain.collapses)
+    if (c.from >= chain.vertices || c.to >= chain.vertices || c.from == c.to)
+      return std::nullopt;
   tm.mesh.normals.clear();
   for (uint32_t v : tm.source)
     tm.mesh.normals.push_back(linen.normals[v]);
   return ph;
+}
+
+// An object's surface fine enough to be decimated to `budget`: at least 3 times the budget
+// where supersampling (up to 4 times finer) can give it, then Loop subdivision.
+Mesh fullSurface(const Volume& scan, const PhantomObjectInfo& info, uint64_t budget,
+                 int& supersample, int& subdivisions) {
+  int s = 1;
+  Mesh full = isoSurface(scan, info.object, s);
+  const double want = 3.0 * static_cast<double>(budget);
+  if (static_cast<double>(full.triangles()) < want) {
+    const int s2 = std::min(
+        4, static_cast<int>(std::ceil(std::sqrt(want / static_cast<double>(full.triangles())))));
+    if (s2 > s) {
+      s = s2;
+      full = isoSurface(scan, info.object, s);
+    }
+  }
+  int steps = 0;
+  while (static_cast<double>(full.triangles()) * std::pow(4.0, steps) <
+         1.2 * static_cast<double>(budget))
+    ++steps;
+  if (steps > 0)
+    full = subdivide(full, steps);
+  supersample = s, subdivisions = steps;
+  return full;
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -192,35 +234,16 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
   PhantomReport local;
   PhantomReport& r = report ? *report : local;
   Phantom ph;
+  ph.budget = totalTriangles;
   std::array<double, kPhantomObjects> surfaceS{}, decimateS{};
   Mesh outer; // the linen at full resolution, for the photographs
   tbb::parallel_for(0, kPhantomObjects, [&](int o) {
     const PhantomObjectInfo& info = phantomObjects()[o];
     const uint64_t budget = shareOf(info, totalTriangles);
     auto t = std::chrono::steady_clock::now();
-    // Fine enough to be decimated: at least 3 times the budget where supersampling
-    // (up to 4 times finer) can give it, then Loop subdivision.
-    int s = 1;
-    Mesh full = isoSurface(scan, info.object, s);
-    const double want = 3.0 * static_cast<double>(budget);
-    if (static_cast<double>(full.triangles()) < want) {
-      const int s2 = std::min(
-          4, static_cast<int>(std::ceil(std::sqrt(want / static_cast<double>(full.triangles())))));
-      if (s2 > s) {
-        s = s2;
-        full = isoSurface(scan, info.object, s);
-      }
-    }
-    int steps = 0;
-    while (static_cast<double>(full.triangles()) * std::pow(4.0, steps) <
-           1.2 * static_cast<double>(budget))
-      ++steps;
-    if (steps > 0)
-      full = subdivide(full, steps);
+    Mesh full = fullSurface(scan, info, budget, r.supersample[o], r.subdivisions[o]);
     surfaceS[o] = secondsSince(t);
     r.fullTriangles[o] = full.triangles();
-    r.supersample[o] = s;
-    r.subdivisions[o] = steps;
     t = std::chrono::steady_clock::now();
     ph.meshes[o] = decimate(full, budget);
     if (info.object == PhantomObject::Linen)
@@ -254,10 +277,21 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
     r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();
-  ph.photographs = takePhotographs(outer, photoCameras());
+  ph.photographs = takePhotographs(outer, photoCameras(), kPhotoGutter, &ph.silhouettes);
   ph.linenTextured = projectTexture(ph[PhantomObject::Linen], photoCameras());
   r.photographSeconds = secondsSince(t);
+  const auto tc = std::chrono::steady_clock::now();
+  const Mesh& linen = ph[PhantomObject::Linen];
+  ph.linenChain = recordChain(linen, static_cast<uint64_t>(std::ceil(
+                                         kSmallestLevel * static_cast<double>(linen.triangles()))));
+  r.chainSeconds = secondsSince(tc);
   return ph;
+}
+
+Mesh photographedOuterLayer(uint64_t totalTriangles) {
+  const PhantomObjectInfo& info = phantomObjects()[static_cast<size_t>(PhantomObject::Linen)];
+  int s = 0, steps = 0;
+  return fullSurface(makeScan(), info, shareOf(info, totalTriangles), s, steps);
 }
 
 Phantom makePhantom(uint64_t totalTriangles, PhantomReport* report) {

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <tbb/parallel_for.h>
 
+#include <projection/toml_fields.h>
 #include <raster/draw.h>
 #include <raster/framebuffer.h>
 #include <raster/pipeline.h>
@@ -48,7 +49,11 @@ double smoothstep(double e0, double e1, double x) {
 
 glm::dmat4 PhotoCamera::clipFromBody() const {
   const double aspect = double(rect.z) / double(rect.w);
-  return glm::perspective(glm::radians(fovYDeg), aspect, 0.5, 10.0) *
+  glm::dmat4 picture(1.0); // NDC: x right, y up; the shift in pixels, y down
+  picture[0][0] = picture[1][1] = scale;
+  picture[3][0] = 2.0 * shift.x / double(rect.z);
+  picture[3][1] = -2.0 * shift.y / double(rect.w);
+  return picture * glm::perspective(glm::radians(fovYDeg), aspect, 0.5, 10.0) *
          glm::lookAt(focal, focal + direction, up);
 }
 
@@ -88,11 +93,77 @@ std::string camerasToml(const std::array<PhotoCamera, kPhotoViews>& cameras) {
   for (const PhotoCamera& c : cameras) {
     auto v = [](const dvec3& a) { return fmt::format("[{}, {}, {}]", a.x, a.y, a.z); };
     s += fmt::format("\n[[view]]\nname = \"{}\"\nfocal_point = {}\ndirection = {}\nup = {}\n"
-                     "fov_y_deg = {}\nrect = [{}, {}, {}, {}]\n",
+                     "fov_y_deg = {}\nrect = [{}, {}, {}, {}]\nshift_px = [{}, {}]\nscale = {}\n",
                      c.name, v(c.focal), v(c.direction), v(c.up), c.fovYDeg, c.rect.x, c.rect.y,
-                     c.rect.z, c.rect.w);
+                     c.rect.z, c.rect.w, c.shift.x, c.shift.y, c.scale);
   }
   return s;
+}
+
+std::array<PhotoCamera, kPhotoViews> parseCameras(std::string_view text, const std::string& file) {
+  using projection::TomlFields;
+  projection::FieldLines lines;
+  const toml::table root = projection::parseToml(text, file);
+  TomlFields top(file, lines, root, "");
+  top.allowOnly({"composite_size", "background", "view"});
+  if (const auto n = top.optionalInteger("composite_size", 1, 1 << 20); n && *n != kCompositeSize)
+    top.fail(*top.find("composite_size", true), "composite_size",
+             fmt::format("is {}, but the photographs are {} pixels a side", *n, kCompositeSize));
+  const toml::node* views = top.find("view", true);
+  const toml::array* list = views->as_array();
+  if (list == nullptr || list->size() != kPhotoViews || !list->is_array_of_tables())
+    top.fail(*views, "view", "must be three [[view]] tables: frontal, left, right");
+  std::array<PhotoCamera, kPhotoViews> cams;
+  for (int k = 0; k < kPhotoViews; ++k) {
+    const std::string name = fmt::format("view[{}]", k);
+    TomlFields v(file, lines, *(*list)[size_t(k)].as_table(), name);
+    v.allowOnly(
+        {"name", "focal_point", "direction", "up", "fov_y_deg", "rect", "shift_px", "scale"});
+    PhotoCamera& c = cams[size_t(k)];
+    c.name = v.optionalString("name").value_or("");
+    if (c.name != photoCameras()[size_t(k)].name)
+      v.fail(v.find("name", false) ? *v.find("name", false) : *(*list)[size_t(k)].as_table(),
+             name + ".name",
+             fmt::format("must be \"{}\" (the views are frontal, left, right, in that order)",
+                         photoCameras()[size_t(k)].name));
+    c.focal = v.vec3("focal_point");
+    c.direction = v.vec3("direction");
+    c.up = v.vec3("up");
+    if (glm::length(c.direction) < 1e-9)
+      v.fail(*v.find("direction", true), name + ".direction", "must not be zero");
+    if (glm::length(glm::cross(c.direction, c.up)) <
+        1e-6 * glm::length(c.direction) * glm::length(c.up))
+      v.fail(*v.find("up", true), name + ".up", "must not be zero or along the direction");
+    c.fovYDeg = v.numberIn("fov_y_deg", 1.0, 170.0, 0.0);
+    if (c.fovYDeg == 0.0)
+      v.fail(*v.find("fov_y_deg", true), name + ".fov_y_deg", "is required");
+    const toml::node* rect = v.find("rect", true);
+    const toml::array* r = rect->as_array();
+    if (r == nullptr || r->size() != 4)
+      v.fail(*rect, name + ".rect", "must be [x, y, width, height], integers");
+    for (int i = 0; i < 4; ++i) {
+      const auto e = (*r)[size_t(i)].value<int64_t>();
+      if (!e || !(*r)[size_t(i)].is_integer() || *e < (i < 2 ? 0 : 1) || *e > kCompositeSize)
+        v.fail(
+            *rect, name + ".rect",
+            fmt::format("must be [x, y, width, height], integers within [0, {}]", kCompositeSize));
+      c.rect[i] = int(*e);
+    }
+    if (c.rect.x + c.rect.z > kCompositeSize || c.rect.y + c.rect.w > kCompositeSize)
+      v.fail(*rect, name + ".rect",
+             fmt::format("[{}, {}, {}, {}] does not fit the {} x {} composite", c.rect.x, c.rect.y,
+                         c.rect.z, c.rect.w, kCompositeSize, kCompositeSize));
+    c.shift = v.optionalVec2("shift_px").value_or(glm::dvec2(0.0));
+    if (std::abs(c.shift.x) > kCompositeSize || std::abs(c.shift.y) > kCompositeSize)
+      v.fail(*v.find("shift_px", true), name + ".shift_px",
+             fmt::format("must be within {} pixels", kCompositeSize));
+    c.scale = v.numberIn("scale", 0.1, 10.0, 1.0);
+  }
+  return cams;
+}
+
+std::array<PhotoCamera, kPhotoViews> loadCameras(const std::string& path) {
+  return parseCameras(projection::readTextFile(path, "camera file"), path);
 }
 
 glm::dvec3 linenAlbedo(const glm::dvec3& p) {
@@ -117,8 +188,49 @@ glm::dvec3 linenAlbedo(const glm::dvec3& p) {
   return glm::clamp(c, 0.0, 1.0);
 }
 
+namespace {
+
+// Rounds of padding within a picture's rectangle (composite rows bottom-up).
+void padGutter(std::vector<uint32_t>& composite, const glm::ivec4& rect, uint32_t backdrop,
+               int rounds) {
+  const int x0 = rect.x, x1 = rect.x + rect.z;
+  const int r0 = kCompositeSize - rect.y - rect.w, r1 = kCompositeSize - rect.y; // rows
+  std::vector<std::pair<size_t, uint32_t>> fill;
+  for (int round = 0; round < rounds; ++round) {
+    fill.clear();
+    for (int r = r0; r < r1; ++r)
+      for (int x = x0; x < x1; ++x) {
+        const size_t at = size_t(r) * kCompositeSize + x;
+        if (composite[at] != backdrop)
+          continue;
+        int sum[3] = {0, 0, 0}, n = 0;
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int rr = r + dr, xx = x + dx;
+            if (rr < r0 || rr >= r1 || xx < x0 || xx >= x1)
+              continue;
+            const uint32_t c = composite[size_t(rr) * kCompositeSize + xx];
+            if (c == backdrop)
+              continue;
+            for (int k = 0; k < 3; ++k)
+              sum[k] += int((c >> (8 * k)) & 0xFF);
+            ++n;
+          }
+        if (n > 0)
+          fill.emplace_back(at, raster::packRgba8(uint8_t((sum[0] + n / 2) / n),
+                                                  uint8_t((sum[1] + n / 2) / n),
+                                                  uint8_t((sum[2] + n / 2) / n), 255));
+      }
+    for (const auto& [at, c] : fill)
+      composite[at] = c;
+  }
+}
+
+} // namespace
+
 std::vector<uint32_t> takePhotographs(const Mesh& mesh,
-                                      const std::array<PhotoCamera, kPhotoViews>& cameras) {
+                                      const std::array<PhotoCamera, kPhotoViews>& cameras,
+                                      int gutter, std::vector<uint8_t>* silhouettes) {
   const uint32_t backdrop =
       raster::packRgba8(kPhotoBackground.r, kPhotoBackground.g, kPhotoBackground.b, 255);
   std::vector<uint32_t> composite(size_t(kCompositeSize) * kCompositeSize, backdrop);
@@ -169,6 +281,13 @@ std::vector<uint32_t> takePhotographs(const Mesh& mesh,
       }
     });
   }
+  if (silhouettes) {
+    silhouettes->resize(composite.size());
+    for (size_t k = 0; k < composite.size(); ++k)
+      (*silhouettes)[k] = composite[k] != backdrop;
+  }
+  for (const PhotoCamera& cam : cameras)
+    padGutter(composite, cam.rect, backdrop, gutter);
   return composite;
 }
 

@@ -38,8 +38,8 @@ std::optional<Material> materialNamed(std::string_view name) {
 
 bool Scene::sameContent(const Scene& o) const {
   return site == o.site && turntableDeg == o.turntableDeg && lateral == o.lateral &&
-         phantomTriangles == o.phantomTriangles && popup == o.popup && popupT == o.popupT &&
-         meshes == o.meshes;
+         phantomTriangles == o.phantomTriangles && lodTriangles == o.lodTriangles &&
+         targetFps == o.targetFps && popup == o.popup && popupT == o.popupT && meshes == o.meshes;
 }
 
 std::string Scene::resolve(const std::string& path) const {
@@ -76,13 +76,23 @@ Scene parseScene(std::string_view text, const std::string& file) {
   s.file = file;
   const toml::table root = projection::parseToml(text, file);
   TomlFields top(file, s.lines, root, "");
-  top.allowOnly({"site", "turntable_deg", "lateral", "phantom_triangles", "popup", "mesh"});
+  top.allowOnly({"site", "turntable_deg", "lateral", "phantom_triangles", "lod_triangles",
+                 "target_fps", "popup", "mesh"});
   s.site = top.optionalString("site").value_or("");
   s.turntableDeg = top.numberIn("turntable_deg", -3600.0, 3600.0, 0.0);
   s.lateral = top.numberIn("lateral", 0.0, 1.0, 0.0);
   s.phantomTriangles = static_cast<uint64_t>(
       top.optionalInteger("phantom_triangles", kMinPhantomTriangles, kMaxPhantomTriangles)
           .value_or(kPaperTriangles));
+  s.lodTriangles = static_cast<uint64_t>(
+      top.optionalInteger("lod_triangles", 4, kMaxSceneTriangles).value_or(0));
+  s.targetFps = top.numberIn("target_fps", 0.0, kMaxTargetFps, 0.0);
+  if (const toml::node* fps = top.find("target_fps", false)) {
+    if (!(s.targetFps > 0.0))
+      top.fail(*fps, "target_fps", "must be above 0 (frames per second)");
+    if (s.lodTriangles > 0)
+      top.fail(*fps, "target_fps", "lod_triangles fixes the count: give one of the two");
+  }
   if (const toml::table* pt = top.table("popup", false)) {
     TomlFields popup(file, s.lines, *pt, "popup");
     popup.allowOnly({"object", "t"});
@@ -163,6 +173,10 @@ std::string writeScene(const Scene& s) {
   o << "turntable_deg = " << num(s.turntableDeg) << "\n";
   o << "lateral = " << num(s.lateral) << "\n";
   o << "phantom_triangles = " << s.phantomTriangles << "\n";
+  if (s.lodTriangles > 0)
+    o << "lod_triangles = " << s.lodTriangles << "\n";
+  if (s.targetFps > 0.0)
+    o << "target_fps = " << num(s.targetFps) << "\n";
   if (s.popup) {
     o << "\n[popup]\nobject = \"" << phantomObjects()[static_cast<size_t>(*s.popup)].name << "\"\n";
     o << "t = " << num(s.popupT) << "\n";

@@ -19,6 +19,7 @@
 #include "test_util.h"
 
 using namespace scene;
+using testutil::closedAndOriented;
 
 namespace {
 
@@ -43,18 +44,6 @@ uint8_t labelAt(const Volume& v, glm::dvec3 body, int16_t* hu = nullptr) {
 
 uint8_t label(PhantomObject o) {
   return uint8_t(int(o) + 1);
-}
-
-// Each directed edge once and its reverse once: closed, consistently oriented.
-bool closedAndOriented(const Mesh& m) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (size_t t = 0; t < m.indices.size(); t += 3)
-    for (int k = 0; k < 3; ++k)
-      ++edges[{m.indices[t + k], m.indices[t + (k + 1) % 3]}];
-  for (const auto& [e, n] : edges)
-    if (n != 1 || !edges.count({e.second, e.first}))
-      return false;
-  return true;
 }
 
 // Embree, for what our rasteriser did not make: the silhouettes of the photographs and
@@ -334,7 +323,7 @@ TEST_CASE("each photograph's silhouette is the full outer layer's seen from its 
           "[scene][scan]") {
   const Mesh outer = isoSurface(scan(), PhantomObject::Linen);
   REQUIRE(closedAndOriented(outer));
-  const std::vector<uint32_t> composite = takePhotographs(outer, photoCameras());
+  const std::vector<uint32_t> composite = takePhotographs(outer, photoCameras(), 0); // no gutter
   const uint32_t backdrop =
       raster::packRgba8(kPhotoBackground.r, kPhotoBackground.g, kPhotoBackground.b, 255);
   EmbreeMesh e(outer);

@@ -21,6 +21,7 @@
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
 #include <rtb/keystone.h>
+#include <rtb/lod.h>
 #include <rtb/phantom.h>
 #include <rtb/render.h>
 #include <tbb/global_control.h>
@@ -35,6 +36,7 @@
 #include <reference/gl.h>
 #include <scene/image_io.h>
 #include <scene/phantom.h>
+#include <scene/scene_file.h>
 
 namespace {
 
@@ -89,7 +91,8 @@ void parseSize(const std::string& text, int& width, int& height) {
 // ISA and threads. Checks what needs more than one option after parsing (finish()).
 class FrameOptions {
 public:
-  FrameOptions(CLI::App* cmd, rtb::FrameRequest& f, const std::string& siteHelp) : f_(f) {
+  FrameOptions(CLI::App* cmd, rtb::FrameRequest& f, const std::string& siteHelp)
+      : f_(f), cmd_(cmd) {
     CLI::Option_group* in = cmd->add_option_group("Frame", "What is drawn, and how");
     in->add_option("--site", f.site, siteHelp);
     CLI::Option* mesh =
@@ -111,6 +114,23 @@ public:
                                scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles))
         ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles))
         ->excludes(mesh);
+    addLodOptions(in, f, mesh);
+  }
+  // --lod-triangles and --target-fps (adaptive detail, docs/adaptive.md).
+  static void addLodOptions(CLI::Option_group* in, rtb::FrameRequest& f, CLI::Option* mesh) {
+    CLI::Option* lod =
+        in->add_option("--lod-triangles", f.lodTriangles,
+                       "Draw the linen at this level of detail (triangles; re-projected)")
+            ->check(CLI::Range(uint64_t(4), scene::kMaxSceneTriangles));
+    CLI::Option* fps = in->add_option("--target-fps", f.targetFps,
+                                      "Choose the linen's level at start-up for this frame rate, "
+                                      "timed on this host (docs/adaptive.md)")
+                           ->check(CLI::Range(0.0, scene::kMaxTargetFps))
+                           ->excludes(lod);
+    if (mesh) {
+      lod->excludes(mesh);
+      fps->excludes(mesh);
+    }
   }
   void finish() {
     f_.isa = raster::parseIsa(lower(isa_)).value(); // IsMember above let only the names by
@@ -123,10 +143,15 @@ public:
     }
     if (!size_.empty())
       parseSize(size_, f_.width, f_.height);
+    if (f_.targetFps < 0.0 || (f_.targetFps == 0.0 && targetGiven()))
+      throw UsageError(
+          fmt::format("--target-fps {:g}: must be above 0 (frames per second)", f_.targetFps));
   }
+  bool targetGiven() const { return cmd_->get_option("--target-fps")->count() > 0; }
 
 private:
   rtb::FrameRequest& f_;
+  CLI::App* cmd_;
   std::string size_, isa_ = "best";
 };
 
@@ -302,6 +327,50 @@ Command addKeystone(CLI::App& app) {
           }};
 }
 
+Command addLod(CLI::App& app) {
+  struct State {
+    rtb::LodRequest request;
+    bool json = false, noCalibration = false;
+    std::string isa = "best";
+    CLI::Option* fps = nullptr;
+  };
+  auto st = std::make_shared<State>();
+  rtb::LodRequest& r = st->request;
+  CLI::App* cmd = app.add_subcommand(
+      "lod", "Adaptive detail measured: levels, texture re-projection, calibration, the level for "
+             "a frame rate (docs/adaptive.md)");
+  cmd->add_option("--site", r.frame.site, "Site file (TOML); default: the scene's, else built-in");
+  cmd->add_option("--scene", r.frame.scene, "Scene file (TOML) with the phantom's linen");
+  st->fps = cmd->add_option("--target-fps", r.targetFps,
+                            "The frame rate to choose the level for (default 23, the paper's)")
+                ->check(CLI::Range(0.0, scene::kMaxTargetFps));
+  cmd->add_option("--isa", st->isa, "Our rasteriser's SIMD target for the timings")
+      ->check(CLI::IsMember({"scalar", "sse4", "avx2", "avx512", "best"}, CLI::ignore_case));
+  cmd->add_option("--threads", r.frame.threads, "Our rasteriser's threads (default 0: all)")
+      ->check(CLI::Range(0, raster::kMaxThreads));
+  cmd->add_option("--cameras", r.cameras,
+                  "Camera file (TOML, as rtb phantom writes): re-project with it and start the "
+                  "calibration from it");
+  cmd->add_option("--out", r.outDir, "Output directory (default: out/lod)");
+  cmd->add_flag("--json", st->json, "Print lod.json on standard output");
+  cmd->add_flag("--no-calibration", st->noCalibration, "Leave out the camera calibration");
+  return {cmd, [st] {
+            rtb::LodRequest& req = st->request;
+            if (st->fps->count() > 0 && !(req.targetFps > 0.0))
+              throw UsageError(fmt::format("--target-fps {:g}: must be above 0 (frames per second)",
+                                           req.targetFps));
+            req.frame.isa = raster::parseIsa(lower(st->isa)).value();
+            if (!raster::isaSupported(req.frame.isa))
+              throw UsageError(fmt::format("--isa {}: this CPU does not support it",
+                                           raster::toString(req.frame.isa)));
+            req.calibrate = !st->noCalibration;
+            const auto parallelism = allowThreads(req.frame.threads);
+            const rtb::LodResult result = rtb::runLod(req);
+            std::cout << (st->json ? result.report.dump(2) : result.summary) << "\n";
+            return 0;
+          }};
+}
+
 Command addTexture(CLI::App& app) {
   struct State {
     std::string out = "linen.png";
@@ -368,7 +437,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
   const Command commands[] = {addExplain(app),  addRender(app),  addCrosscheck(app), addBench(app),
-                              addKeystone(app), addTexture(app), addPhantom(app)};
+                              addKeystone(app), addTexture(app), addPhantom(app),    addLod(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -32,10 +32,31 @@ scene::FrameSpec describeInputs(const FrameRequest& req) {
                                         : scene::defaultScene();
   if (req.phantomTriangles > 0)
     sc.phantomTriangles = req.phantomTriangles;
+  if (req.lodTriangles > 0 || req.targetFps > 0.0) { // the command line's over the scene's
+    sc.lodTriangles = req.lodTriangles;
+    sc.targetFps = req.targetFps;
+  }
   const std::string siteFile = !req.site.empty() ? req.site : sc.resolve(sc.site);
   const projection::Site site =
       siteFile.empty() ? projection::defaultSite() : projection::loadSite(siteFile);
-  return scene::describeFrame(sc, site, req.width, req.height);
+  scene::FrameSpec frame;
+  try {
+    frame = scene::describeFrame(sc, site, req.width, req.height);
+  } catch (const projection::InputError& e) {
+    if (e.field() == "lod_triangles" && req.lodTriangles > 0)
+      throw projection::InputError(fmt::format("--lod-triangles {}", req.lodTriangles), 0, "",
+                                   e.reason());
+    throw;
+  }
+  if (sc.targetFps > 0.0) {
+    if (scene::outerLayerTriangles(frame) == 0)
+      throw projection::InputError(
+          req.targetFps > 0.0 ? "--target-fps" : sc.file, 0,
+          req.targetFps > 0.0 ? "" : "target_fps",
+          "adaptive detail is the phantom's linen, and the scene has none");
+    scene::adaptOuterLayer(frame, sc.targetFps, {.isa = req.isa, .threads = req.threads});
+  }
+  return frame;
 }
 
 RenderResult runRender(const RenderRequest& req) {
@@ -108,10 +129,21 @@ RenderResult runRender(const RenderRequest& req) {
   }
   RenderResult r;
   r.outDir = req.outDir;
-  r.summary = fmt::format("rtb render: {} triangles, {} fragments, {}x{} on {} with {} threads in "
-                          "{:.2f} ms; wrote {}/color.png, depth.exr, prim.exr, frame.json",
-                          stats.submitted, stats.pixelsShaded, width, height,
-                          raster::toString(stats.isa), stats.threads, stats.ms.total(), req.outDir);
+  if (frame.lod) {
+    const scene::LodChoice& c = *frame.lod;
+    std::string tried;
+    for (const scene::LodTiming& l : c.levels)
+      tried += fmt::format(" {}:{:.2f}", l.triangles, l.ms);
+    r.summary = fmt::format("rtb render: adaptive detail for {:g} Hz (within {:.2f} ms), levels "
+                            "tried (linen triangles: ms):{}; chose {} ({:.2f} ms){}\n",
+                            c.targetFps, c.budgetMs, tried, c.levels[c.chosen].triangles,
+                            c.levels[c.chosen].ms, c.met ? "" : ", the smallest: none meets it");
+  }
+  r.summary +=
+      fmt::format("rtb render: {} triangles, {} fragments, {}x{} on {} with {} threads in "
+                  "{:.2f} ms; wrote {}/color.png, depth.exr, prim.exr, frame.json",
+                  stats.submitted, stats.pixelsShaded, width, height, raster::toString(stats.isa),
+                  stats.threads, stats.ms.total(), req.outDir);
   return r;
 }
 

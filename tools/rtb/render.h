@@ -18,6 +18,10 @@ struct FrameRequest {
   raster::Isa isa = raster::bestIsa();
   int threads = 0;
   uint64_t phantomTriangles = 0; // 0: the scene's budget
+  // Adaptive detail (docs/adaptive.md): the linen's level (0: the scene's lod_triangles),
+  // or the frame rate to choose it for at start-up (0: the scene's target_fps).
+  uint64_t lodTriangles = 0;
+  double targetFps = 0.0;
 };
 
 struct RenderRequest {
@@ -32,7 +36,9 @@ struct RenderResult {
 
 // The frame that the inputs describe: the scene file, else the mesh file alone, else the
 // built-in default scene; the site given, else the scene's, else the built-in default.
-// Throws projection::InputError for bad input.
+// The linen at the level asked for, or at the level chosen for the target frame rate
+// (timed with the request's ISA and threads; frame.lod holds what was tried). Throws
+// projection::InputError for bad input.
 scene::FrameSpec describeInputs(const FrameRequest& request);
 
 // Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.

@@ -34,10 +34,11 @@ class InputError : public std::runtime_error {
 public:
   InputError(std::string file, int line, std::string field, const std::string& reason)
       : std::runtime_error(format(file, line, field, reason)), file_(std::move(file)), line_(line),
-        field_(std::move(field)) {}
+        field_(std::move(field)), reason_(reason) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; } // 0 when unknown
   const std::string& field() const { return field_; }
+  const std::string& reason() const { return reason_; }
 
 private:
   static std::string format(const std::string& file, int line, const std::string& field,
@@ -53,6 +54,7 @@ private:
   std::string file_;
   int line_;
   std::string field_;
+  std::string reason_;
 };
 
 } // namespace projection

@@ -48,6 +48,15 @@ struct ImageDifference {
 };
 ImageDifference difference(const Image& a, const Image& b);
 
+// Image quality of `b` against the reference `a` (the same size) over the pixels where
+// `mask` is not 0 (one byte per pixel). PSNR: red, green and blue, peak 255, in dB;
+// +infinity where they are equal there. SSIM: Wang et al. 2004 on the luma (Rec. 601
+// weights of the 8-bit values), Gaussian window sigma 1.5 (11 x 11), C1 = (0.01 255)^2,
+// C2 = (0.03 255)^2, the window clipped to the image; the mean of the SSIM map over the
+// mask. Both 0 pixels in the mask: NaN.
+double psnr(const Image& a, const Image& b, const std::vector<uint8_t>& mask);
+double ssim(const Image& a, const Image& b, const std::vector<uint8_t>& mask);
+
 // The projector frame thrown onto the window by the physical projector p, sampled at the
 // centres of a width x height grid over the window (scene::simulateWindow, channel by
 // channel): what a camera at the eye sees of the table (window NDC is what the eye sees,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,9 @@
 
 #include <projection/site.h>
 #include <raster/draw.h>
+#include <raster/pipeline.h>
 #include <scene/instance.h>
+#include <scene/lod.h>
 #include <scene/scene_file.h>
 
 namespace scene {
@@ -46,7 +49,8 @@ struct FrameSpec {
   std::shared_ptr<const SceneInstance> instance;
   std::shared_ptr<const Mesh> table;
   std::shared_ptr<const raster::Texture> texture; // of the Textured items (the woven linen)
-  std::vector<std::shared_ptr<const void>> owned; // what addMesh and addPlanarUvs added
+  std::vector<std::shared_ptr<const void>> owned; // what addMesh, setOuterLayer, ... added
+  std::optional<LodChoice> lod;                   // what adaptOuterLayer chose
 
   uint32_t primitives() const; // the number of triangles of all items
   // The item whose primitive ids hold `prim`, or nullptr.
@@ -71,6 +75,19 @@ void addMesh(FrameSpec& frame, Mesh mesh, std::string name, glm::vec4 color);
 // and y over its bounds, 4 repeats) and makes every mesh item Textured with the woven
 // texture (a benchmark feature).
 void texturizeAll(FrameSpec& frame);
+
+// The phantom's linen in the frame at `triangles` (scene/lod.h: the chain's level,
+// re-projected; the full mesh at its own count). Throws std::invalid_argument for a frame
+// without the phantom's linen or a count above the full mesh.
+void setOuterLayer(FrameSpec& frame, uint64_t triangles);
+// The linen's count in the frame (0: no phantom linen).
+uint64_t outerLayerTriangles(const FrameSpec& frame);
+
+// Adaptive start-up (paper section 3.2): the whole frame timed by our rasteriser with the
+// linen at each level of lodLadder (a warm-up frame, then the median of `frames`), the
+// level chosen by chooseLod, set in the frame and recorded in frame.lod.
+LodChoice adaptOuterLayer(FrameSpec& frame, double targetFps,
+                          const raster::RasterOptions& options = {}, int frames = 5);
 
 // Our rasteriser's draw calls for the frame: clipFromObject = keystone * frustum * T *
 // model, planes given GL-style under the modelview T * model.

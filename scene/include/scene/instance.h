@@ -27,13 +27,17 @@ struct DrawItem {
 
 struct SceneInstance {
   std::unique_ptr<Phantom> phantom; // when a mesh is a phantom object
+  // The linen drawn at the scene's lod_triangles (re-projected, scene/lod.h); null for
+  // the full mesh.
+  std::unique_ptr<TexturedMesh> outerLayer;
   std::vector<std::unique_ptr<Mesh>> files;
   std::vector<DrawItem> items; // in the scene's order
 };
 
 // Loads the scene's mesh files (resolved against the scene file's folder) and builds the
-// draw items. Throws projection::InputError naming the scene file and the mesh entry
-// (or the mesh file) for what cannot be drawn.
+// draw items; the phantom's linen at the scene's lod_triangles (re-projected). Throws
+// projection::InputError naming the scene file and the mesh entry (or the mesh file, or
+// lod_triangles) for what cannot be drawn.
 SceneInstance instantiate(const Scene& scene, const projection::Viewing& window);
 
 // A rotation by `degrees` about the window normal through the window centre.

@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include <projection/viewing.h>
+#include <scene/lod.h>
 #include <scene/mesh.h>
 #include <scene/photographs.h>
 #include <scene/volume.h>
@@ -63,11 +64,16 @@ const std::array<PhantomObjectInfo, kPhantomObjects>& phantomObjects();
 std::optional<PhantomObject> parsePhantomObject(std::string_view name);
 
 struct Phantom {
+  uint64_t budget = 0;                      // the totalTriangles it was built for
   std::array<Mesh, kPhantomObjects> meshes; // indexed by PhantomObject
   // The outer layer as it is drawn textured: the linen's vertices split between the
   // photographs' views (scene/photographs.h), texture coordinates into `photographs`.
   TexturedMesh linenTextured;
   std::vector<uint32_t> photographs; // the composite: kCompositeSize^2, packRgba8, bottom-up
+  std::vector<uint8_t> silhouettes;  // the composite's mask: 1 inside a silhouette (no gutter)
+  // The outer layer's progressive chain (scene/lod.h) down to kSmallestLevel of it, on
+  // meshes[Linen]: what adaptive detail chooses its level from.
+  ProgressiveChain linenChain;
   const Mesh& operator[](PhantomObject o) const { return meshes[static_cast<size_t>(o)]; }
   uint64_t triangles() const;
 };
@@ -77,6 +83,7 @@ struct PhantomReport {
   bool fromCache = false;
   double scanSeconds = 0, surfaceSeconds = 0, decimateSeconds = 0; // seconds of work, summed
   double photographSeconds = 0;
+  double chainSeconds = 0;                               // recording the linen's progressive chain
   std::array<uint64_t, kPhantomObjects> fullTriangles{}; // the surfaces before decimation
   std::array<int, kPhantomObjects> supersample{};        // how much finer than the voxels
   std::array<int, kPhantomObjects> subdivisions{};       // Loop steps before decimation
@@ -95,6 +102,11 @@ Phantom buildPhantom(const Volume& volume, uint64_t totalTriangles,
 // phantomCacheDir(), keyed by kScanVersion, the scan's grid and the budget; built and
 // written there when it is missing or does not check (docs/scene.md).
 Phantom makePhantom(uint64_t totalTriangles = kPaperTriangles, PhantomReport* report = nullptr);
+
+// The outer layer the photographs were taken of: the linen's surface before decimation,
+// as buildPhantom(makeScan(), totalTriangles) makes it (seconds: the scan and one
+// iso-surface). What calibration fits the cameras with.
+Mesh photographedOuterLayer(uint64_t totalTriangles = kPaperTriangles);
 
 // $RTB_CACHE_DIR (set and empty: no cache), else $XDG_CACHE_HOME/rtb, else ~/.cache/rtb.
 std::filesystem::path phantomCacheDir();

@@ -4,6 +4,8 @@
 //   turntable_deg = 0.0                   # about the table normal through the window centre
 //   lateral = 0.0                         # the lateral plane through linen and skin, in [0, 1]
 //   phantom_triangles = 124355            # budget of the phantom the phantom meshes come from
+//   lod_triangles = 20000                 # the outer layer (linen) at this level of detail
+//   target_fps = 23                       # or: the level chosen for this frame rate at start-up
 //   [popup]                               # optional
 //   object = "liver"                      # a phantom object
 //   t = 0.5                               # in [0, 1]
@@ -38,6 +40,7 @@ namespace scene {
 // objects and mesh files counted once per [[mesh]] that draws them).
 inline constexpr size_t kMaxSceneMeshes = 256;
 inline constexpr uint64_t kMaxSceneTriangles = uint64_t(1) << 24;
+inline constexpr double kMaxTargetFps = 1000.0;
 
 struct SceneMesh {
   std::optional<PhantomObject> phantom;
@@ -57,6 +60,10 @@ struct Scene {
   double turntableDeg = 0.0;
   double lateral = 0.0;
   uint64_t phantomTriangles = kPaperTriangles;
+  // Adaptive detail (scene/lod.h): the linen's level, 0 for the full mesh; or the frame
+  // rate the level is chosen for at start-up (rtb's commands time it), 0 for none.
+  uint64_t lodTriangles = 0;
+  double targetFps = 0.0;
   std::optional<PhantomObject> popup;
   double popupT = 0.0;
   std::vector<SceneMesh> meshes;
