@@ -64,11 +64,13 @@ scene::FrameSpec frameOf(const Group& g, uint64_t maxTriangles) {
       ++s;
     scene::addMesh(f, scene::icosphere(s), "sphere", glm::vec4(0.87f, 0.80f, 0.68f, 1.0f));
   }
+  if (g.lod > 0)
+    scene::setOuterLayer(f, g.lod);
   if (has(g.features, "depth"))
     f.colorWrites = false;
   if (has(g.features, "textured"))
     scene::texturizeAll(f);
-  else
+  else if (!has(g.features, "photo"))
     for (scene::FrameItem& it : f.items)
       if (it.shading == raster::Shading::Textured)
         it.shading = raster::Shading::Lambert;
@@ -152,6 +154,22 @@ std::vector<Group> headlineSweep() {
                 {"llvmpipe", cores(), raster::Isa::Scalar},
                 {"embree", 2, raster::Isa::Scalar}};
   return numbered({g});
+}
+
+std::vector<Group> adaptiveSweep() {
+  std::vector<Group> s;
+  const std::vector<uint64_t> ladder =
+      scene::lodLadder(scene::phantomObjects()[size_t(scene::PhantomObject::Linen)].paperTriangles);
+  for (size_t i = 0; i < ladder.size(); i += 3) // 100, 51, 26, 13, 6.9, 3.5 %
+    for (const char* f : {"photo", "lambert"}) {
+      Group g{"phantom", scene::kPaperTriangles, 1024, 768, f, {}};
+      g.lod = ladder[i];
+      for (raster::Isa isa : raster::supportedIsas())
+        g.backends.push_back({"ours", 2, isa});
+      g.backends.push_back({"llvmpipe", cores(), raster::Isa::Scalar});
+      s.push_back(g);
+    }
+  return numbered(std::move(s));
 }
 
 std::vector<Group> quickSweep() {

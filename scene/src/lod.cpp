@@ -1,10 +1,3 @@
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
-#include <OpenMesh/Tools/Decimater/ModBaseT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalDeviationT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -15,20 +8,6 @@
 
 namespace scene {
 namespace {
-
-using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-
-// A binary module that takes no part in the choice and records every collapse taken.
-template <class MeshT>
-class ModRecordT : public OpenMesh::Decimater::ModBaseT<MeshT> {
-public:
-  DECIMATING_MODULE(ModRecordT, MeshT, Record);
-  explicit ModRecordT(MeshT& mesh) : Base(mesh, true) {}
-  void postprocess_collapse(const CollapseInfo& ci) override {
-    collapses.push_back({static_cast<uint32_t>(ci.v0.idx()), static_cast<uint32_t>(ci.v1.idx())});
-  }
-  std::vector<Collapse> collapses;
-};
 
 // The representative of a vertex after the collapses replayed so far.
 uint32_t find(std::vector<uint32_t>& parent, uint32_t v) {
@@ -44,53 +23,6 @@ uint32_t find(std::vector<uint32_t>& parent, uint32_t v) {
 }
 
 } // namespace
-
-ProgressiveChain recordChain(const Mesh& mesh, uint64_t smallest) {
-  OMesh om;
-  std::vector<OMesh::VertexHandle> vh;
-  vh.reserve(mesh.positions.size());
-  for (const glm::vec3& p : mesh.positions)
-    vh.push_back(om.add_vertex(OMesh::Point(p.x, p.y, p.z)));
-  for (size_t t = 0; t < mesh.indices.size(); t += 3)
-    if (!om.add_face(vh[mesh.indices[t]], vh[mesh.indices[t + 1]], vh[mesh.indices[t + 2]])
-             .is_valid())
-      throw std::runtime_error("scene: a mesh for the chain is not manifold (OpenMesh refused a "
-                               "face)");
-  om.request_vertex_status();
-  om.request_edge_status();
-  om.request_face_status();
-  om.request_face_normals();
-  om.update_face_normals();
-  OpenMesh::Decimater::DecimaterT<OMesh> dec(om);
-  OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-  OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
-  OpenMesh::Decimater::ModNormalDeviationT<OMesh>::Handle normalDeviation;
-  OpenMesh::Decimater::ModAspectRatioT<OMesh>::Handle aspect;
-  ModRecordT<OMesh>::Handle record;
-  dec.add(quadric);
-  dec.add(flipping);
-  dec.add(normalDeviation);
-  dec.add(aspect);
-  dec.add(record);
-  dec.module(quadric).unset_max_err();
-  dec.module(flipping).set_max_normal_deviation(90.0);
-  dec.initialize();
-  // No garbage collection between the stages: the recorded indices are the full mesh's.
-  const size_t faces = mesh.triangles();
-  const size_t target = std::max<uint64_t>(smallest, 4);
-  for (auto [deviation, ratio] : {std::pair(60.0f, 8.0f), {120.0f, 30.0f}, {180.0f, 1e6f}}) {
-    dec.module(normalDeviation).set_normal_deviation(deviation);
-    dec.module(aspect).set_aspect_ratio(ratio);
-    dec.decimate_to_faces(0, target);
-    if (faces - 2 * dec.module(record).collapses.size() <= target)
-      break;
-  }
-  ProgressiveChain chain;
-  chain.vertices = static_cast<uint32_t>(mesh.positions.size());
-  chain.triangles = static_cast<uint32_t>(faces);
-  chain.collapses = std::move(dec.module(record).collapses);
-  return chain;
-}
 
 LodMesh meshAtLevel(const Mesh& full, const ProgressiveChain& chain, uint64_t triangles) {
   if (full.positions.size() != chain.vertices || full.triangles() != chain.triangles)

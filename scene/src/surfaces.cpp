@@ -2,6 +2,7 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
+#include <OpenMesh/Tools/Decimater/ModBaseT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalDeviationT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
@@ -16,6 +17,7 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <projection/errors.h>
+#include <scene/lod.h>
 #include <scene/surfaces.h>
 
 namespace scene {
@@ -276,10 +278,28 @@ Mesh isoSurface(const Volume& v, PhantomObject o, int s) {
   return m;
 }
 
-Mesh decimate(const Mesh& mesh, uint64_t target) {
-  if (target >= mesh.triangles())
-    return mesh;
-  OMesh om = toOpenMesh(mesh);
+namespace {
+
+// A binary module that takes no part in the choice and records every collapse taken.
+template <class MeshT>
+class ModRecordT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+public:
+  DECIMATING_MODULE(ModRecordT, MeshT, Record);
+  explicit ModRecordT(MeshT& mesh) : Base(mesh, true) {}
+  void postprocess_collapse(const CollapseInfo& ci) override {
+    collapses.push_back({static_cast<uint32_t>(ci.v0.idx()), static_cast<uint32_t>(ci.v1.idx())});
+  }
+  std::vector<Collapse> collapses;
+};
+
+// The decimation of decimate() and recordChain(): quadric priority, normal flipping,
+// normal deviation and aspect ratio, the strictest constraints first; where they stop
+// short of the target (within 1 %), on from there with looser ones: normal deviation 60,
+// 120, 180 degrees; triangles no longer than 8 times their height (needles make
+// interpolated normals fragile), then 30, then any. With `record`, every collapse is
+// recorded and no garbage collection runs (the indices stay the input's); without, the
+// mesh is collected between stages (n_faces() counts deleted faces until then).
+void decimateStaged(OMesh& om, uint64_t target, std::vector<Collapse>* record) {
   om.request_vertex_status();
   om.request_edge_status();
   om.request_face_status();
@@ -290,26 +310,58 @@ Mesh decimate(const Mesh& mesh, uint64_t target) {
   OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle flipping;
   OpenMesh::Decimater::ModNormalDeviationT<OMesh>::Handle normalDeviation;
   OpenMesh::Decimater::ModAspectRatioT<OMesh>::Handle aspect;
+  ModRecordT<OMesh>::Handle recorder;
   dec.add(quadric);
   dec.add(flipping);
   dec.add(normalDeviation);
   dec.add(aspect);
+  if (record)
+    dec.add(recorder);
   dec.module(quadric).unset_max_err();
   dec.module(flipping).set_max_normal_deviation(kMaxFlipDeg);
   dec.initialize();
-  // The strictest constraints first; where they stop short of the target (within 1 %),
-  // on from there with looser ones: normal deviation 60, 120, 180 degrees; triangles no
-  // longer than 8 times their height (needles make interpolated normals fragile), then
-  // 30, then any.
+  const size_t faces = om.n_faces();
   for (auto [deviation, ratio] : {std::pair(60.0f, 8.0f), {120.0f, 30.0f}, {180.0f, 1e6f}}) {
     dec.module(normalDeviation).set_normal_deviation(deviation);
     dec.module(aspect).set_aspect_ratio(ratio);
     dec.decimate_to_faces(0, target);
-    om.garbage_collection(); // n_faces() counts deleted faces until then
-    if (om.n_faces() <= target + target / 100 + 1)
+    size_t left = 0;
+    if (record) {
+      left = faces - std::min(faces, 2 * dec.module(recorder).collapses.size());
+    } else {
+      om.garbage_collection();
+      left = om.n_faces();
+    }
+    if (left <= (record ? target : target + target / 100 + 1))
       break;
   }
+  if (record)
+    *record = std::move(dec.module(recorder).collapses);
+}
+
+} // namespace
+
+Mesh decimate(const Mesh& mesh, uint64_t target) {
+  if (target >= mesh.triangles())
+    return mesh;
+  OMesh om = toOpenMesh(mesh);
+  decimateStaged(om, target, nullptr);
   return fromOpenMesh(om);
+}
+
+ProgressiveChain recordChain(const Mesh& mesh, uint64_t smallest) {
+  const size_t faces = mesh.triangles();
+  const size_t target = std::max<uint64_t>(smallest, 4);
+  OMesh om = toOpenMesh(mesh);
+  ProgressiveChain chain;
+  chain.vertices = static_cast<uint32_t>(mesh.positions.size());
+  chain.triangles = static_cast<uint32_t>(faces);
+  decimateStaged(om, target, &chain.collapses);
+  // A later stage counts the faces deleted by the earlier ones (OpenMesh counts them until
+  // garbage collection) and goes further than asked: the prefix that reaches the target.
+  chain.collapses.resize(
+      std::min(chain.collapses.size(), (faces - std::min(faces, target) + 1) / 2));
+  return chain;
 }
 
 Mesh subdivide(const Mesh& mesh, int steps) {

@@ -155,8 +155,8 @@ TEST_CASE("every re-projected triangle's coordinates lie in its own view's pictu
   }
 }
 
-TEST_CASE("re-projected is ahead of carried at every level at or below 50 %; backdrop texels "
-          "appear only at extreme decimation",
+TEST_CASE("re-projected is ahead of carried at every level at or below 50 %, and backdrop "
+          "texels appear only at extreme decimation",
           "[scene][lod]") {
   const scene::FrameSpec frame = rtb::describeInputs(rtb::FrameRequest{});
   const Phantom& ph = *frame.instance->phantom;

@@ -11,6 +11,7 @@ namespace rtb {
 std::string runBench(const BenchRequest& req) {
   std::vector<bench::Group> groups = req.sweep == "full"       ? bench::fullSweep()
                                      : req.sweep == "headline" ? bench::headlineSweep()
+                                     : req.sweep == "adaptive" ? bench::adaptiveSweep()
                                                                : bench::quickSweep();
   groups = bench::shard(groups, req.shardIndex, req.shardCount);
   bench::Options o;

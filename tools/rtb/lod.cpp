@@ -84,6 +84,31 @@ std::vector<size_t> pictureLevels(const std::vector<uint64_t>& ladder) {
   return out;
 }
 
+// The bounding box (x, y from the bottom, width, height) of the drawn pixels, grown by
+// `margin` and kept in the image.
+glm::ivec4 objectBox(const reference::Image& im, int margin) {
+  int x0 = im.width, y0 = im.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (im.prim[im.index(x, y)] != raster::kNoPrimitive)
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0)
+    return {0, 0, im.width, im.height};
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
+  x1 = std::min(im.width - 1, x1 + margin), y1 = std::min(im.height - 1, y1 + margin);
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+reference::Image cropped(const reference::Image& im, const glm::ivec4& b) {
+  reference::Image out(b.z, b.w);
+  for (int y = 0; y < b.w; ++y)
+    for (int x = 0; x < b.z; ++x) {
+      const size_t from = im.index(b.x + x, b.y + y), to = out.index(x, y);
+      out.color[to] = im.color[from], out.depth[to] = im.depth[from], out.prim[to] = im.prim[from];
+    }
+  return out;
+}
+
 std::string dB(double v) {
   return std::isfinite(v) ? fmt::format("{:.2f}", v) : "inf";
 }
@@ -341,7 +366,7 @@ LodResult runLod(const LodRequest& req) {
   // The plot: PSNR, SSIM and the background fraction over the level, per eye.
   std::vector<PlotPanel> panels(3);
   const char* titles[] = {"PSNR against (a)", "SSIM against (a)", "texels of the backdrop"};
-  const char* yLabels[] = {"dB", "SSIM", "fraction of the object's pixels"};
+  const char* yLabels[] = {"dB", "SSIM", "% of the object's pixels"};
   double psnrMax = 0, psnrMin = 1e9, bgMax = 0;
   for (const auto& qe : quality)
     for (const LevelQuality& q : qe) {
@@ -357,7 +382,9 @@ LodResult runLod(const LodRequest& req) {
     pn.title = titles[p], pn.yLabel = yLabels[p], pn.xLabel = "level (% of the outer layer)";
     pn.logX = true, pn.xMin = 1.5, pn.xMax = 100;
     pn.yMin = p == 0 ? std::floor(psnrMin / 5) * 5 : p == 1 ? 0.0 : 0.0;
-    pn.yMax = p == 0 ? std::ceil(psnrMax / 5) * 5 + 5 : p == 1 ? 1.0 : std::max(0.01, bgMax * 1.1);
+    pn.yMax = p == 0   ? std::ceil(psnrMax / 5) * 5 + 5
+              : p == 1 ? 1.0
+                       : std::max(0.01, 125.0 * bgMax);
     for (size_t e = 0; e < eyes.size(); ++e)
       for (int variant = 0; variant < 2; ++variant) {
         PlotSeries s;
@@ -368,9 +395,10 @@ LodResult runLod(const LodRequest& req) {
         for (size_t i = 0; i < ladder.size(); ++i) {
           const LevelQuality& q = quality[e][i];
           s.x.push_back(percentOf(ladder[i], ladder[0]));
-          s.y.push_back(p == 0   ? (variant ? q.psnrReprojected : q.psnrCarried)
-                        : p == 1 ? (variant ? q.ssimReprojected : q.ssimCarried)
-                                 : (variant ? q.backgroundReprojected : q.backgroundCarried));
+          s.y.push_back(p == 0 ? (variant ? q.psnrReprojected : q.psnrCarried)
+                        : p == 1
+                            ? (variant ? q.ssimReprojected : q.ssimCarried)
+                            : 100.0 * (variant ? q.backgroundReprojected : q.backgroundCarried));
         }
         pn.series.push_back(std::move(s));
       }
@@ -380,9 +408,13 @@ LodResult runLod(const LodRequest& req) {
   const std::vector<size_t> shown = pictureLevels(ladder);
   Outputs out(req.outDir);
   try {
-    const double scale = 0.5;
-    const double cw = size.x * scale + 12, chh = size.y * scale + 40;
+    const double scale = 0.75;
+    std::vector<glm::ivec4> boxes; // per eye: the object's pixels in (a), and a margin
+    for (const reference::Image& im : fullImages)
+      boxes.push_back(objectBox(im, 8));
     for (size_t e = 0; e < eyes.size(); ++e) {
+      const glm::ivec4 box = boxes[e];
+      const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
       Sheet sheet(int(cw * 3), int(chh * double(shown.size()) + 30));
       Sheet bgSheet(int(cw * 3), int(chh * double(shown.size()) + 30));
       sheet.text(fmt::format("The outer layer from the {} eye: (a) full, (b) carried, (c) "
@@ -399,7 +431,7 @@ LodResult runLod(const LodRequest& req) {
         for (int c = 0; c < 3; ++c) {
           const scene::FrameSpec view = outerLayerView(frame, eyes[e].eye, size.x, size.y, *tms[c]);
           const reference::Image im = c == 0 ? fullImages[e] : reference::renderOurs(view);
-          sheet.image(im, double(c) * cw + 6, y + 24, scale);
+          sheet.image(cropped(im, box), double(c) * cw + 6, y + 24, scale);
           const LevelQuality& q = quality[e][i];
           const std::string caption =
               c == 0   ? fmt::format("{} ({} triangles)", label[c], ladder[0])
@@ -410,7 +442,7 @@ LodResult runLod(const LodRequest& req) {
           sheet.text(caption, double(c) * cw + 6, y + 18, 12);
           if (c > 0 || r == 0) {
             const std::vector<uint8_t> bg = backgroundTexels(view, im, *tms[c], ph.photographs);
-            bgSheet.image(backgroundMap(im, bg), double(c) * cw + 6, y + 24, scale);
+            bgSheet.image(cropped(backgroundMap(im, bg), box), double(c) * cw + 6, y + 24, scale);
             const double level = c == 0 ? 100.0 : percentOf(ladder[i], ladder[0]);
             const double f = c == 0   ? quality[e][0].backgroundReprojected
                              : c == 1 ? q.backgroundCarried
@@ -430,16 +462,18 @@ LodResult runLod(const LodRequest& req) {
         if (std::abs(percentOf(ladder[i], ladder[0]) - 10.0) <
             std::abs(percentOf(ladder[tenth], ladder[0]) - 10.0))
           tenth = i;
-      Sheet fig(int(cw * 2), int(chh + 50));
-      fig.text("The views each triangle takes: frontal (red), left (green), right (blue)", 8, 20,
-               14, true);
+      const glm::ivec4 box = boxes[0];
+      const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
+      Sheet fig(int(std::max(cw * 2, 330.0)), int(chh + 50));
+      fig.text("The view each triangle takes (Fig. 7)", 8, 20, 14, true);
+      fig.text("frontal red, left green, right blue", 8, 38, 12);
       const scene::TexturedMesh* tms[] = {&ph.linenTextured, &levels[tenth].reprojected};
       for (int c = 0; c < 2; ++c) {
         const scene::FrameSpec view = outerLayerView(frame, eyes[0].eye, size.x, size.y, *tms[c]);
-        fig.image(viewColouring(view, *tms[c]), double(c) * cw + 6, 54, scale);
+        fig.image(cropped(viewColouring(view, *tms[c]), box), double(c) * cw + 6, 74, scale);
         fig.text(fmt::format("{} triangles ({:.1f} %)", tms[c]->mesh.triangles(),
                              percentOf(tms[c]->mesh.triangles(), ladder[0])),
-                 double(c) * cw + 6, 48, 12);
+                 double(c) * cw + 6, 66, 12);
       }
       fig.writePng(out.temp("fig7_views.png"));
     }

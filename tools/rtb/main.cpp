@@ -260,7 +260,7 @@ Command addCrosscheck(CLI::App& app) {
 Command addBench(CLI::App& app) {
   struct State {
     rtb::BenchRequest request;
-    bool quick = false, headline = false, full = false, noProgress = false;
+    bool quick = false, headline = false, full = false, adaptive = false, noProgress = false;
     std::string shard;
   };
   auto st = std::make_shared<State>();
@@ -272,9 +272,15 @@ Command addBench(CLI::App& app) {
   CLI::Option* headline =
       cmd->add_flag("--headline", st->headline, "Only the headline: the paper's scene")
           ->excludes(quick);
-  cmd->add_flag("--full", st->full, "The full sweep of docs/benchmarks.md")
+  CLI::Option* full = cmd->add_flag("--full", st->full, "The full sweep of docs/benchmarks.md")
+                          ->excludes(quick)
+                          ->excludes(headline);
+  cmd->add_flag("--adaptive", st->adaptive,
+                "Adaptive detail: the linen's levels, textured and not, ours and llvmpipe "
+                "(docs/adaptive.md)")
       ->excludes(quick)
-      ->excludes(headline);
+      ->excludes(headline)
+      ->excludes(full);
   cmd->add_option("--out", r.outDir, "Output directory (default: out/bench)");
   cmd->add_option("--frames", r.frames, "Timed frames per configuration")
       ->check(CLI::Range(1, 1000));
@@ -290,7 +296,10 @@ Command addBench(CLI::App& app) {
   cmd->add_flag("--no-progress", st->noProgress, "No progress bar");
   return {cmd, [st] {
             rtb::BenchRequest& req = st->request;
-            req.sweep = st->full ? "full" : st->headline ? "headline" : "quick";
+            req.sweep = st->full       ? "full"
+                        : st->headline ? "headline"
+                        : st->adaptive ? "adaptive"
+                                       : "quick";
             if (!st->shard.empty()) {
               const auto in = parsePair(st->shard, '/', 0, kMaxShards);
               if (!in || in->second < 1 || in->first >= in->second)

@@ -98,6 +98,8 @@ PhantomResult runPhantom(const PhantomRequest& req) {
   j["surfaces_thread_s"] = report.surfaceSeconds; // summed over the objects' threads
   j["decimation_thread_s"] = report.decimateSeconds;
   j["photographs_s"] = report.photographSeconds;
+  j["chain_s"] = report.chainSeconds;
+  j["chain_collapses"] = ph.linenChain.collapses.size();
   j["triangles"] = ph.triangles();
   summary += fmt::format("  total      {:>7} triangles (budget {})", ph.triangles(), req.triangles);
   std::ofstream(outputs.temp("phantom.json")) << j.dump(2) << "\n";

@@ -24,7 +24,8 @@ namespace bench {
 // Features: "depth" (depth only, no colour writes), "lambert", "textured" (every mesh
 // woven-textured, planar coordinates where it has none), "lambert+clip2" (two user clip
 // planes per mesh), "lambert+clip2+keystone" (and the site's exact keystone; every other
-// feature draws without keystone).
+// feature draws without keystone), "photo" (the linen textured from the photographs as the
+// scene draws it, the rest Lambert; with "lambert" the linen is Lambert too).
 struct Backend {
   std::string name; // "ours", "llvmpipe", "softpipe", "embree"
   int threads = 1;
@@ -37,7 +38,8 @@ struct Group {
   int width = 1024, height = 768;
   std::string features = "lambert";
   std::vector<Backend> backends;
-  int id = 0; // the group's place in its sweep (kept by shard: rows of shards stay apart)
+  uint64_t lod = 0; // the phantom's linen at this level (scene/lod.h); 0: full
+  int id = 0;       // the group's place in its sweep (kept by shard: rows of shards stay apart)
 };
 
 struct Row {
@@ -67,6 +69,9 @@ struct Options {
 std::vector<Group> quickSweep();    // under a minute: the headline and 1024x768 ours/llvmpipe
 std::vector<Group> fullSweep();     // the study of docs/benchmarks.md
 std::vector<Group> headlineSweep(); // the paper's scene: ours 1 and 2 threads, llvmpipe, embree
+// Adaptive detail (docs/adaptive.md): the default scene with the linen at levels from 100 %
+// to 2 %, textured from the photographs and untextured, every ISA of ours and llvmpipe.
+std::vector<Group> adaptiveSweep();
 
 // The groups of shard i of n (every n-th group from the i-th).
 std::vector<Group> shard(const std::vector<Group>& groups, int index, int count);
