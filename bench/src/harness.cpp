@@ -65,7 +65,9 @@ scene::FrameSpec frameOf(const Group& g, uint64_t maxTriangles) {
     scene::addMesh(f, scene::icosphere(s), "sphere", glm::vec4(0.87f, 0.80f, 0.68f, 1.0f));
   }
   if (g.lod > 0)
-    scene::setOuterLayer(f, g.lod);
+    scene::setOuterLayer(
+        f, std::max<uint64_t>(
+               4, uint64_t(std::llround(g.lod * double(scene::outerLayerTriangles(f))))));
   if (has(g.features, "depth"))
     f.colorWrites = false;
   if (has(g.features, "textured"))
@@ -163,7 +165,7 @@ std::vector<Group> adaptiveSweep() {
   for (size_t i = 0; i < ladder.size(); i += 3) // 100, 51, 26, 13, 6.9, 3.5 %
     for (const char* f : {"photo", "lambert"}) {
       Group g{"phantom", scene::kPaperTriangles, 1024, 768, f, {}};
-      g.lod = ladder[i];
+      g.lod = double(ladder[i]) / double(ladder[0]);
       for (raster::Isa isa : raster::supportedIsas())
         g.backends.push_back({"ours", 2, isa});
       g.backends.push_back({"llvmpipe", cores(), raster::Isa::Scalar});

@@ -111,3 +111,23 @@ TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
     CHECK_FALSE(fs::exists(out));
   }
 }
+
+TEST_CASE("rtb bench --adaptive, tiny: the linen's levels, textured and not, ours and llvmpipe",
+          "[tools][bench]") {
+  Scratch s;
+  const fs::path out = s.dir / "b";
+  const testutil::Run r = rtb("bench --adaptive" + kTiny + " --out \"" + out.string() + "\"");
+  INFO(r.out << r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto rows = readCsv(out / "bench.csv");
+  std::set<std::string> features, backends;
+  std::set<uint64_t> triangles;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    features.insert(rows[i][7]);
+    backends.insert(rows[i][0]);
+    triangles.insert(std::stoull(rows[i][2]));
+  }
+  CHECK(features == std::set<std::string>{"photo", "lambert"});
+  CHECK(backends == std::set<std::string>{"ours", "llvmpipe"});
+  CHECK(triangles.size() >= 2); // the levels draw fewer triangles (capped: some coincide)
+}

@@ -38,7 +38,7 @@ struct Group {
   int width = 1024, height = 768;
   std::string features = "lambert";
   std::vector<Backend> backends;
-  uint64_t lod = 0; // the phantom's linen at this level (scene/lod.h); 0: full
+  double lod = 0.0; // the phantom's linen at this fraction of its triangles (scene/lod.h); 0: full
   int id = 0;       // the group's place in its sweep (kept by shard: rows of shards stay apart)
 };
 
