@@ -305,6 +305,21 @@ Params levenbergMarquardt(const std::function<std::vector<double>(const Params&)
   return x;
 }
 
+// Nelder-Mead from x, restarted from its best with the simplex halved each time (from
+// `step`) until a restart at a step under 1 finds nothing better.
+Params restarted(const std::function<double(const Params&)>& f, Params x, double step) {
+  double best = f(x);
+  for (; step > 0.01; step *= 0.5) {
+    const Params next = nelderMead(f, x, step, 1e-3, 1500);
+    const double v = f(next);
+    if (v >= best && step < 1.0)
+      break;
+    if (v < best)
+      best = v, x = next;
+  }
+  return x;
+}
+
 } // namespace
 
 std::array<PhotoCamera, kPhotoViews>
@@ -402,16 +417,7 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
   // time until a restart finds nothing better.
   differing(outer, start, &fit.startIou);
   auto count = [&](const Params& x) { return differing(coarse, cameraOf(x), nullptr); };
-  Params x{};
-  double best = count(x);
-  for (double step = 1.0; step > 0.01; step *= 0.5) {
-    const Params next = nelderMead(count, x, step, 1e-3, 1500);
-    const double v = count(next);
-    if (v >= best && step < 1.0)
-      break;
-    if (v < best)
-      best = v, x = next;
-  }
+  Params x = restarted(count, Params{}, 1.0);
 
   // 2. The full mesh, sub-pixel where a count of pixels is not: every pixel centre beside
   // the photograph's boundary must fall on its side of the silhouette, and one that does
@@ -456,15 +462,7 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
       n += (fb.primitive(int(k % w), int(k / w)) != raster::kNoPrimitive) != bool(photo[k]);
     return n;
   };
-  best = bandCount(x);
-  for (double step = 2.0; step > 0.01; step *= 0.5) {
-    const Params next = nelderMead(bandCount, x, step, 1e-3, 1500);
-    const double v = bandCount(next);
-    if (v >= best && step < 1.0)
-      break;
-    if (v < best)
-      best = v, x = next;
-  }
+  x = restarted(bandCount, x, 2.0);
   auto residuals = [&](const Params& p) {
     const PhotoCamera c = cameraOf(p);
     std::vector<double> r = contour(c, boundary.points, 4.0);
