@@ -1,6 +1,8 @@
 // Coverage: the fill convention, exactly-once, the int64 reference rasteriser, pixel
 // invariance and degenerate input (TESTING.md, tests 1-4 and 12).
+#include <algorithm>
 #include <numbers>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
@@ -176,11 +178,23 @@ TEST_CASE("the int64 reference rasteriser agrees bit for bit", "[raster][fill]")
       part.indices.push_back(k);
     const Render r = render(W, H, {part.draw(m)}, {.isa = bestIsa(), .threads = 2});
     std::fill(want.begin(), want.end(), kNoPrimitive);
-    for (size_t t = first; t < last; ++t) // the last triangle to cover a pixel wins
-      for (int j = 0; j < H; ++j)
-        for (int i = 0; i < W; ++i)
-          if (refCovers(tris[t], i, j))
+    for (size_t t = first; t < last; ++t) { // the last triangle to cover a pixel wins
+      // A covered pixel's centre lies in the triangle's bounding box: the reference is asked
+      // of those pixels (and one more all round), not of the whole target.
+      const RefTriangle& tri = tris[t];
+      auto pixels = [](const int64_t* v, int n) {
+        const int64_t lo = std::min({v[0], v[1], v[2]}), hi = std::max({v[0], v[1], v[2]});
+        const auto from = static_cast<int>(std::max<int64_t>(0, lo / kSub - 1));
+        const auto end = static_cast<int>(std::min<int64_t>(n, hi / kSub + 2));
+        return std::pair{from, end};
+      };
+      const auto [i0, i1] = pixels(tri.x, W);
+      const auto [j0, j1] = pixels(tri.y, H);
+      for (int j = j0; j < j1; ++j)
+        for (int i = i0; i < i1; ++i)
+          if (refCovers(tri, i, j))
             want[static_cast<size_t>(j) * W + i] = static_cast<uint32_t>(t - first);
+    }
     for (int j = 0; j < H; ++j)
       for (int i = 0; i < W; ++i)
         differences += r.fb.primitive(i, j) != want[static_cast<size_t>(j) * W + i];

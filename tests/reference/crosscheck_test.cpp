@@ -91,21 +91,35 @@ fs::path cachedMesh(const char* file) {
   return fs::path(RTB_SOURCE_DIR) / ".cache" / "meshes" / file;
 }
 
-// The matrix for one scene: three eyes, three keystone modes, 0/1/2/6 added planes.
+// The matrix for one scene: three eyes, three keystone modes, 0/1/2/6 added planes. Under the
+// sanitizers (ten times slower) each eye and mode is drawn with one of the plane counts, in
+// turn, so that every eye, mode and count is still drawn: 9 frames of the 36.
 void runMatrix(const scene::Scene& sc, const std::string& sceneName) {
   constexpr int kWidth = 512, kHeight = 384;
+#ifdef RTB_SANITIZED
+  constexpr bool kWhole = false;
+#else
+  constexpr bool kWhole = true;
+#endif
   const scene::FrameSpec base = scene::describeFrame(
       sc, siteFor(View::Oblique, projection::KeystoneMode::Exact), kWidth, kHeight);
+  constexpr int kPlaneCounts[] = {0, 1, 2, 6};
+  int pair = 0; // the eye and mode's place in the matrix
   for (View view : {View::OnAxis, View::Oblique, View::Grazing})
     for (projection::KeystoneMode mode :
          {projection::KeystoneMode::None, projection::KeystoneMode::Paper,
-          projection::KeystoneMode::Exact})
-      for (int planes : {0, 1, 2, 6}) {
+          projection::KeystoneMode::Exact}) {
+      for (int k = 0; k < 4; ++k) {
+        if (!kWhole && k != pair % 4)
+          continue;
+        const int planes = kPlaneCounts[k];
         scene::FrameSpec f = scene::withSite(base, siteFor(view, mode));
         addPlanes(f, planes);
         checkFrame(f, fmt::format("{}, {} eye, keystone {}, +{} planes", sceneName, name(view),
                                   projection::toString(mode), planes));
       }
+      ++pair;
+    }
 }
 
 scene::Scene wholePhantom() {

@@ -112,6 +112,7 @@ TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
   }
 }
 
+#ifndef RTB_SANITIZED // eight minutes under the sanitizers; its sweep runs bench --quick's code
 TEST_CASE("rtb bench --adaptive, tiny: the linen's levels, textured and not, ours and llvmpipe",
           "[tools][bench]") {
   Scratch s;
@@ -131,3 +132,4 @@ TEST_CASE("rtb bench --adaptive, tiny: the linen's levels, textured and not, our
   CHECK(backends == std::set<std::string>{"ours", "llvmpipe"});
   CHECK(triangles.size() >= 2); // the levels draw fewer triangles (capped: some coincide)
 }
+#endif

@@ -45,6 +45,8 @@ TEST_CASE("rtb lod and --lod-triangles refuse bad input with one line, writing n
   }
 }
 
+#ifndef RTB_SANITIZED // 19 levels timed six times each: minutes under the sanitizers, where the
+                      // unit test of adaptOuterLayer (tests/scene/lod_test.cpp) runs instead
 TEST_CASE("rtb render --target-fps prints the levels it tried and draws the one it chose",
           "[tools][lod]") {
   Scratch s;
@@ -61,6 +63,7 @@ TEST_CASE("rtb render --target-fps prints the levels it tried and draws the one 
       CHECK(m.at("primitive_ids")[1].get<int64_t>() - m.at("primitive_ids")[0].get<int64_t>() ==
             789);
 }
+#endif
 
 TEST_CASE("rtb crosscheck passes on the re-projected scene", "[tools][lod]") {
   Scratch s;
