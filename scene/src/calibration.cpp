@@ -39,6 +39,13 @@ dvec2 picturePixel(const PhotoCamera& c, const dvec3& p) {
   return {(q.x / q.w + 1.0) * 0.5 * c.rect.z, (1.0 - q.y / q.w) * 0.5 * c.rect.w};
 }
 
+// The same camera's picture at n times its resolution: a pixel's n x n samples.
+PhotoCamera magnified(PhotoCamera c, int n) {
+  c.rect *= n;
+  c.shift *= double(n);
+  return c;
+}
+
 // Nelder-Mead on f from x0 with the initial simplex x0 + step e_i; stops when the best and
 // worst values agree and the simplex is smaller than `tol`, or after maxEvals.
 Params nelderMead(const std::function<double(const Params&)>& f, Params x0, double step, double tol,
@@ -352,15 +359,43 @@ std::vector<uint8_t> silhouetteOf(const Mesh& outer, const PhotoCamera& cam) {
   return m;
 }
 
+std::vector<uint16_t> silhouetteSamples(const Mesh& outer,
+                                        const std::array<PhotoCamera, kPhotoViews>& cameras) {
+  constexpr int n = kSilhouetteSamples;
+  std::vector<uint16_t> samples(size_t(kCompositeSize) * kCompositeSize, 0);
+  for (const PhotoCamera& c : cameras) {
+    const std::vector<uint8_t> fine = silhouetteOf(outer, magnified(c, n));
+    const int w = c.rect.z, h = c.rect.w;
+    for (int y = 0; y < h; ++y) {
+      uint16_t* row =
+          &samples[size_t(kCompositeSize - c.rect.y - h + y) * kCompositeSize + c.rect.x];
+      for (int x = 0; x < w; ++x)
+        for (int sy = 0; sy < n; ++sy)
+          for (int sx = 0; sx < n; ++sx)
+            if (fine[size_t(n * y + sy) * (n * w) + n * x + sx])
+              row[x] = uint16_t(row[x] | 1u << (n * sy + sx));
+    }
+  }
+  return samples;
+}
+
 CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uint8_t>& silhouettes,
-                    const PhotoCamera& start, const PhotoCamera& truth) {
+                    const std::vector<uint16_t>& samples, const PhotoCamera& start,
+                    const PhotoCamera& truth) {
   const int w = start.rect.z, h = start.rect.w;
-  // The photograph's silhouette in the rectangle, rows from its bottom.
-  std::vector<uint8_t> photo(size_t(w) * h);
+  // The photograph's silhouette in the rectangle, at its pixels' centres and at their
+  // samples; rows from its bottom.
+  constexpr int n = kSilhouetteSamples;
+  std::vector<uint8_t> photo(size_t(w) * h), photoFine(size_t(n * w) * (n * h));
   for (int y = 0; y < h; ++y) {
-    const int row = kCompositeSize - start.rect.y - h + y;
-    for (int x = 0; x < w; ++x)
-      photo[size_t(y) * w + x] = silhouettes[size_t(row) * kCompositeSize + start.rect.x + x];
+    const size_t row = size_t(kCompositeSize - start.rect.y - h + y) * kCompositeSize;
+    for (int x = 0; x < w; ++x) {
+      photo[size_t(y) * w + x] = silhouettes[row + start.rect.x + x];
+      const uint16_t bits = samples[row + start.rect.x + x];
+      for (int sy = 0; sy < n; ++sy)
+        for (int sx = 0; sx < n; ++sx)
+          photoFine[size_t(n * y + sy) * (n * w) + n * x + sx] = (bits >> (n * sy + sx)) & 1;
+    }
   }
   const Bounds box = boundsOf(outer);
   const dvec3 centre = 0.5 * (box.lo + box.hi);
@@ -387,15 +422,19 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
   CameraFit fit;
   raster::Rasterizer rz;
   raster::Framebuffer fb(w, h);
-  auto draw = [&](const Mesh& m, std::span<const uint32_t> indices, const PhotoCamera& c) {
+  auto drawInto = [&](raster::Framebuffer& target, const Mesh& m, std::span<const uint32_t> indices,
+                      const PhotoCamera& c) {
     raster::DrawCall d;
     d.positions = m.positions;
     d.indices = indices;
     d.clipFromObject = c.clipFromBody();
     d.state.cullBackFaces = true;
     d.state.colorWrite = false;
-    rz.draw(fb, {&d, 1}, raster::ClearValues{});
+    rz.draw(target, {&d, 1}, raster::ClearValues{});
     ++fit.evaluations;
+  };
+  auto draw = [&](const Mesh& m, std::span<const uint32_t> indices, const PhotoCamera& c) {
+    drawInto(fb, m, indices, c);
   };
   // The pixels where the silhouette of `m` and the photograph's differ, and their IoU.
   auto differing = [&](const Mesh& m, const PhotoCamera& c, double* iou) {
@@ -422,59 +461,72 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
   // 2. The full mesh, sub-pixel where a count of pixels is not: every pixel centre beside
   // the photograph's boundary must fall on its side of the silhouette, and one that does
   // not costs its distance to the silhouette's projected edges (Levenberg-Marquardt on
-  // those residuals). Only triangles near the boundary can cover those centres: the
-  // others are left out of the drawing.
-  const BoundaryPoints boundary = boundaryPoints(photo, w, h);
+  // those residuals), after Nelder-Mead on the count of pixels. Only triangles near the
+  // boundary can cover those centres: the others are left out of the drawing. `mask`:
+  // the photograph's silhouette at `mag` samples a pixel along each axis (W x H, rows from
+  // the bottom), drawn into `target` by the camera magnified as much.
   const ContourDistance contour(outer);
-  std::vector<uint32_t> band;
-  std::vector<uint8_t> nearBoundary(size_t(w) * h, 0); // rows from the top
-  {
-    constexpr int kBand = 12; // pixels: how far the camera may still move, and more
+  auto refine = [&](const std::vector<uint8_t>& mask, int mag, raster::Framebuffer& target,
+                    const Params& from, double step) {
+    const int W = w * mag, H = h * mag;
+    auto at = [&](const Params& p) { return magnified(cameraOf(p), mag); };
+    const BoundaryPoints boundary = boundaryPoints(mask, W, H);
+    std::vector<uint32_t> band;
+    std::vector<uint8_t> nearBoundary(size_t(W) * H, 0); // rows from the top
+    const int reach = 12;                                // how far the camera may still move
     for (const dvec2& p : boundary.points)
-      for (int dy = -kBand; dy <= kBand; ++dy)
-        for (int dx = -kBand; dx <= kBand; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
           const int px = int(p.x) + dx, py = int(p.y) + dy;
-          if (px >= 0 && px < w && py >= 0 && py < h)
-            nearBoundary[size_t(py) * w + px] = 1;
+          if (px >= 0 && px < W && py >= 0 && py < H)
+            nearBoundary[size_t(py) * W + px] = 1;
         }
-    const PhotoCamera c = cameraOf(x);
+    const PhotoCamera c = at(from);
     for (size_t t = 0; t < outer.triangles(); ++t) {
       bool nearby = false;
       for (int k = 0; k < 3 && !nearby; ++k) {
         const dvec2 q = picturePixel(c, dvec3(outer.positions[outer.indices[3 * t + k]]));
         const int px = int(std::floor(q.x)), py = int(std::floor(q.y));
-        nearby = px >= 0 && px < w && py >= 0 && py < h && nearBoundary[size_t(py) * w + px];
+        nearby = px >= 0 && px < W && py >= 0 && py < H && nearBoundary[size_t(py) * W + px];
       }
       if (nearby)
         band.insert(band.end(), &outer.indices[3 * t], &outer.indices[3 * t] + 3);
     }
-  }
-  // The count again, on the full mesh near the boundary only.
-  std::vector<uint32_t> bandPixels;
-  for (int y = 0; y < h; ++y)
-    for (int x2 = 0; x2 < w; ++x2)
-      if (nearBoundary[size_t(h - 1 - y) * w + x2])
-        bandPixels.push_back(uint32_t(y * w + x2));
-  auto bandCount = [&](const Params& p) {
-    draw(outer, band, cameraOf(p));
-    double n = 0;
-    for (uint32_t k : bandPixels)
-      n += (fb.primitive(int(k % w), int(k / w)) != raster::kNoPrimitive) != bool(photo[k]);
-    return n;
+    // The count again, on the full mesh near the boundary only.
+    std::vector<uint32_t> bandPixels;
+    for (int y = 0; y < H; ++y)
+      for (int x2 = 0; x2 < W; ++x2)
+        if (nearBoundary[size_t(H - 1 - y) * W + x2])
+          bandPixels.push_back(uint32_t(y * W + x2));
+    auto bandCount = [&](const Params& p) {
+      drawInto(target, outer, band, at(p));
+      double wrong = 0;
+      for (uint32_t k : bandPixels)
+        wrong += (target.primitive(int(k % W), int(k / W)) != raster::kNoPrimitive) != bool(mask[k]);
+      return wrong;
+    };
+    Params x2 = restarted(bandCount, from, step);
+    auto residuals = [&](const Params& p) {
+      const PhotoCamera cp = at(p);
+      std::vector<double> r = contour(cp, boundary.points, 4.0);
+      drawInto(target, outer, band, cp);
+      for (size_t i = 0; i < r.size(); ++i) {
+        const glm::ivec2 px(boundary.points[i]); // the centre's pixel
+        const bool covered = target.primitive(px.x, H - 1 - px.y) != raster::kNoPrimitive;
+        r[i] = covered == bool(boundary.inside[i]) ? 0.0 : std::abs(r[i]);
+      }
+      return r;
+    };
+    return levenbergMarquardt(residuals, x2, {0.02, 0.02, 0.05, 0.01, 0.01, 0.01}, 4.0, 30);
   };
-  x = restarted(bandCount, x, 2.0);
-  auto residuals = [&](const Params& p) {
-    const PhotoCamera c = cameraOf(p);
-    std::vector<double> r = contour(c, boundary.points, 4.0);
-    draw(outer, band, c);
-    for (size_t i = 0; i < r.size(); ++i) {
-      const glm::ivec2 at(boundary.points[i]); // the centre's pixel
-      const bool covered = fb.primitive(at.x, h - 1 - at.y) != raster::kNoPrimitive;
-      r[i] = covered == bool(boundary.inside[i]) ? 0.0 : std::abs(r[i]);
-    }
-    return r;
-  };
-  x = levenbergMarquardt(residuals, x, {0.02, 0.02, 0.05, 0.01, 0.01, 0.01}, 4.0, 30);
+  x = refine(photo, 1, fb, x, 2.0);
+
+  // 3. Finer than a pixel: the same against the silhouette's samples, kSilhouetteSamples^2 a
+  // pixel. What the silhouette says of a focal point moved sideways against a picture
+  // moved is a few hundredths of a pixel of parallax (docs/adaptive.md): pixel centres
+  // alone leave it open, the samples pin it.
+  raster::Framebuffer fine(kSilhouetteSamples * w, kSilhouetteSamples * h);
+  x = refine(photoFine, kSilhouetteSamples, fine, x, 0.5);
   fit.name = start.name;
   fit.fitted = cameraOf(x);
   differing(outer, fit.fitted, &fit.iou);
@@ -498,12 +550,13 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
 
 CalibrationReport calibrateCameras(const Mesh& outer, const Mesh& coarse,
                                    const std::vector<uint8_t>& silhouettes,
+                                   const std::vector<uint16_t>& samples,
                                    const std::array<PhotoCamera, kPhotoViews>& start,
                                    const std::array<PhotoCamera, kPhotoViews>& truth) {
   CalibrationReport r;
   r.iou = 1.0;
   for (int v = 0; v < kPhotoViews; ++v) {
-    r.cameras[v] = fitCamera(outer, coarse, silhouettes, start[v], truth[v]);
+    r.cameras[v] = fitCamera(outer, coarse, silhouettes, samples, start[v], truth[v]);
     r.focalErrorMm = std::max(r.focalErrorMm, r.cameras[v].focalErrorMm);
     r.shiftErrorPx = std::max(r.shiftErrorPx, r.cameras[v].shiftErrorPx);
     r.imageErrorPx = std::max(r.imageErrorPx, r.cameras[v].imageErrorPx);

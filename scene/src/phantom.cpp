@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <raster/framebuffer.h>
+#include <scene/calibration.h>
 #include <scene/instance.h>
 #include <scene/phantom.h>
 #include <scene/surfaces.h>
@@ -40,7 +41,7 @@ uint64_t shareOf(const PhantomObjectInfo& info, uint64_t total) {
 // it (missing, short, another version, a bad hash) and the phantom is built again.
 constexpr char kCacheMagic[] = "rtb phantom cache\n";
 // What the cache holds besides the scan's version: 2 added the linen's progressive chain.
-constexpr uint32_t kCacheFormat = 2;
+constexpr uint32_t kCacheFormat = 3;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -81,6 +82,7 @@ std::string serialise(const Phantom& ph, uint64_t total) {
   putAll(out, ph.linenTextured.source);
   putAll(out, ph.photographs);
   putAll(out, ph.silhouettes);
+  putAll(out, ph.silhouetteSamples);
   putAll(out, ph.linenChain.collapses);
   put(out, fnv1a(out.data(), out.size()));
   return out;
@@ -130,13 +132,15 @@ std::optional<Phantom> deserialise(const std::string& in, uint64_t total) {
   TexturedMesh& tm = ph.linenTextured;
   if (!getAll(tm.mesh.positions) || !getAll(tm.mesh.indices) || !getAll(tm.uvs) ||
       !getAll(tm.view) || !getAll(tm.source) || !getAll(ph.photographs) ||
-      !getAll(ph.silhouettes) || !getAll(ph.linenChain.collapses) || at != end)
+      !getAll(ph.silhouettes) || !getAll(ph.silhouetteSamples) ||
+      !getAll(ph.linenChain.collapses) || at != end)
     return std::nullopt;
   const Mesh& linen = ph[PhantomObject::Linen];
   if (tm.uvs.size() != tm.mesh.positions.size() || tm.source.size() != tm.mesh.positions.size() ||
       tm.view.size() != tm.mesh.triangles() || tm.mesh.indices.size() != linen.indices.size() ||
       ph.photographs.size() != size_t(kCompositeSize) * kCompositeSize ||
-      ph.silhouettes.size() != ph.photographs.size())
+      ph.silhouettes.size() != ph.photographs.size() ||
+      ph.silhouetteSamples.size() != ph.photographs.size())
     return std::nullopt;
   for (uint32_t i : tm.mesh.indices)
     if (i >= tm.mesh.positions.size())
@@ -278,6 +282,7 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();
   ph.photographs = takePhotographs(outer, photoCameras(), kPhotoGutter, &ph.silhouettes);
+  ph.silhouetteSamples = silhouetteSamples(outer, photoCameras());
   ph.linenTextured = projectTexture(ph[PhantomObject::Linen], photoCameras());
   r.photographSeconds = secondsSince(t);
   const auto tc = std::chrono::steady_clock::now();

@@ -4,6 +4,7 @@
 // level chosen for a frame rate, and the cameras recovered by calibration.
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -272,7 +273,8 @@ TEST_CASE("a scene file's lod_triangles and target_fps", "[scene][lod]") {
 }
 
 #ifndef RTB_SANITIZED // minutes under the sanitizers
-TEST_CASE("calibration from perturbed cameras recovers the focal points within 5 mm",
+TEST_CASE("calibration from perturbed cameras recovers the focal points within 5 mm and the "
+          "shifts within 0.5 px",
           "[scene][lod]") {
   const Phantom& ph = phantom();
   const Mesh outer = photographedOuterLayer();
@@ -287,9 +289,20 @@ TEST_CASE("calibration from perturbed cameras recovers the focal points within 5
                                  c.rect.x + x];
     CHECK(differ == 0);
   }
+  // The samples: all inside where the pixel centre is inside, at least one there; none
+  // where it is outside, but beside the outlines some; partial only beside the outlines.
+  size_t partial = 0, contradicting = 0;
+  for (size_t k = 0; k < ph.silhouetteSamples.size(); ++k) {
+    const int m = std::popcount(ph.silhouetteSamples[k]);
+    partial += m > 0 && m < kSilhouetteSamples * kSilhouetteSamples;
+    contradicting += ph.silhouettes[k] ? m == 0 : m == kSilhouetteSamples * kSilhouetteSamples;
+  }
+  CHECK(contradicting == 0);
+  CHECK(partial > 5000);  // the three outlines
+  CHECK(partial < 20000); // and little else
   const auto start = perturbCameras(photoCameras(), 1);
-  const CalibrationReport r =
-      calibrateCameras(outer, ph[PhantomObject::Linen], ph.silhouettes, start, photoCameras());
+  const CalibrationReport r = calibrateCameras(outer, ph[PhantomObject::Linen], ph.silhouettes,
+                                               ph.silhouetteSamples, start, photoCameras());
   for (const CameraFit& f : r.cameras) {
     WARN(f.name << ": focal point " << f.startFocalErrorMm << " -> " << f.focalErrorMm
                 << " mm, shift " << f.startShiftErrorPx << " -> " << f.shiftErrorPx << " px, scale "
@@ -299,6 +312,7 @@ TEST_CASE("calibration from perturbed cameras recovers the focal points within 5
     CHECK(f.startFocalErrorMm >= 25.0);
     CHECK(f.startShiftErrorPx >= 5.0);
     CHECK(f.focalErrorMm <= 5.0);
+    CHECK(f.shiftErrorPx <= 0.5);
     CHECK(f.imageErrorPx <= 0.1);
     CHECK(f.iou >= 0.9999);
   }

@@ -300,6 +300,7 @@ TEST_CASE("the phantom builds from scratch as it is cached, from surfaces well a
     REQUIRE(fresh.meshes[o].indices == cached.meshes[o].indices);
   }
   REQUIRE(fresh.photographs == cached.photographs);
+  REQUIRE(fresh.silhouetteSamples == cached.silhouetteSamples);
   REQUIRE(fresh.linenTextured.uvs == cached.linenTextured.uvs);
   // The linen does not pass through itself.
   REQUIRE(selfCrossings(fresh[PhantomObject::Linen]) == 0);

@@ -212,65 +212,65 @@ LevelQuality measureLevel(const scene::FrameSpec& frame, const dvec3& eye, int w
   return q;
 }
 
-LodResult runLod(const LodRequest& req) {
-  if (req.targetFps < 0.0 || !std::isfinite(req.targetFps) || req.targetFps > scene::kMaxTargetFps)
-    throw projection::InputError("--target-fps", 0, "",
-                                 fmt::format("{:g}: must be above 0 and at most {:g} frames per "
-                                             "second",
-                                             req.targetFps, scene::kMaxTargetFps));
-  checkOutputDirectory(req.outDir);
-  // The cameras the photographs were taken with, and those the levels are re-projected
-  // with (a camera file's, when given).
-  const std::array<scene::PhotoCamera, scene::kPhotoViews>& truth = scene::photoCameras();
-  const std::array<scene::PhotoCamera, scene::kPhotoViews> cameras =
-      req.cameras.empty() ? truth : scene::loadCameras(req.cameras);
-  FrameRequest fr = req.frame;
-  scene::FrameSpec frame = describeInputs(fr);
-  if (!frame.instance->phantom || scene::outerLayerTriangles(frame) == 0)
-    throw projection::InputError(
-        frame.sceneFile, 0, "mesh",
-        "the scene draws no phantom linen: adaptive detail is the linen's");
-  const scene::Phantom& ph = *frame.instance->phantom;
-  const scene::Mesh& linen = ph[scene::PhantomObject::Linen];
-  const double target = req.targetFps > 0.0 ? req.targetFps : 23.0;
+namespace {
 
-  // The frame times of the whole scene, the linen at each level.
-  const scene::LodChoice choice =
-      scene::adaptOuterLayer(frame, target, {.isa = fr.isa, .threads = fr.threads});
-  std::vector<uint64_t> ladder;
-  for (const scene::LodTiming& l : choice.levels)
-    ladder.push_back(l.triangles);
-
-  // The study: every level from every eye.
-  const std::vector<StudyEye> eyes = studyEyes(frame.site.site);
-  const glm::ivec2 size = studySize(frame.site.viewing);
+// What rtb lod measures: the scene's frame time at each level, each level's two texturings
+// and their quality from each eye, and the calibration.
+struct Study {
+  scene::LodChoice choice;
+  std::vector<uint64_t> ladder; // the levels' linen triangles, the full mesh first
+  std::vector<StudyEye> eyes;
+  glm::ivec2 size{0};
   struct Level {
     scene::TexturedMesh carried, reprojected;
   };
   std::vector<Level> levels;
-  for (uint64_t n : ladder) {
+  std::vector<std::vector<LevelQuality>> quality; // [eye][level]
+  std::vector<reference::Image> fullImages;       // (a), per eye
+  scene::CalibrationReport calibration;           // when asked for
+  double percent(size_t level) const { return percentOf(ladder[level], ladder[0]); }
+};
+
+Study measure(const LodRequest& req, scene::FrameSpec& frame, const FrameRequest& fr,
+              const std::array<scene::PhotoCamera, scene::kPhotoViews>& cameras,
+              const std::array<scene::PhotoCamera, scene::kPhotoViews>& truth, double target) {
+  const scene::Phantom& ph = *frame.instance->phantom;
+  const scene::Mesh& linen = ph[scene::PhantomObject::Linen];
+  Study st;
+  // The frame times of the whole scene, the linen at each level.
+  st.choice = scene::adaptOuterLayer(frame, target, {.isa = fr.isa, .threads = fr.threads});
+  for (const scene::LodTiming& l : st.choice.levels)
+    st.ladder.push_back(l.triangles);
+
+  // The study: every level from every eye.
+  st.eyes = studyEyes(frame.site.site);
+  st.size = studySize(frame.site.viewing);
+  for (uint64_t n : st.ladder) {
     const scene::LodMesh lm = scene::meshAtLevel(linen, ph.linenChain, n);
-    levels.push_back(
+    st.levels.push_back(
         {scene::carriedTexture(ph.linenTextured, lm), scene::reprojectedTexture(lm, cameras)});
   }
-  std::vector<std::vector<LevelQuality>> quality(eyes.size()); // [eye][level]
-  std::vector<reference::Image> fullImages;
-  for (size_t e = 0; e < eyes.size(); ++e) {
-    fullImages.push_back(reference::renderOurs(
-        outerLayerView(frame, eyes[e].eye, size.x, size.y, ph.linenTextured)));
-    for (const Level& l : levels)
-      quality[e].push_back(measureLevel(frame, eyes[e].eye, size.x, size.y, fullImages[e],
-                                        l.carried, l.reprojected));
+  st.quality.resize(st.eyes.size());
+  for (size_t e = 0; e < st.eyes.size(); ++e) {
+    const dvec3 eye = st.eyes[e].eye;
+    st.fullImages.push_back(
+        reference::renderOurs(outerLayerView(frame, eye, st.size.x, st.size.y, ph.linenTextured)));
+    for (const Study::Level& l : st.levels)
+      st.quality[e].push_back(measureLevel(frame, eye, st.size.x, st.size.y, st.fullImages[e],
+                                           l.carried, l.reprojected));
   }
 
   // Calibration: from the camera file given, else from the true cameras perturbed.
-  scene::CalibrationReport cal;
   if (req.calibrate)
-    cal = scene::calibrateCameras(scene::photographedOuterLayer(ph.budget), linen, ph.silhouettes,
-                                  req.cameras.empty() ? scene::perturbCameras(truth, 1) : cameras,
-                                  truth);
+    st.calibration = scene::calibrateCameras(
+        scene::photographedOuterLayer(ph.budget), linen, ph.silhouettes, ph.silhouetteSamples,
+        req.cameras.empty() ? scene::perturbCameras(truth, 1) : cameras, truth);
+  return st;
+}
 
-  // The report.
+// The --json document (and lod.json).
+ordered_json report(const Study& st, const LodRequest& req, double target, uint64_t full) {
+  const scene::LodChoice& choice = st.choice;
   ordered_json j;
   j["target_fps"] = target;
   j["margin"] = scene::kLodMargin;
@@ -287,19 +287,19 @@ LodResult runLod(const LodRequest& req) {
                       {"met", c.met}});
   }
   j["choices"] = others;
-  j["full_triangles"] = linen.triangles();
-  j["image_size"] = {size.x, size.y};
+  j["full_triangles"] = full;
+  j["image_size"] = {st.size.x, st.size.y};
   ordered_json eyesJson = ordered_json::array();
-  for (const StudyEye& e : eyes)
+  for (const StudyEye& e : st.eyes)
     eyesJson.push_back({{"name", e.name}, {"eye", jsonVec(e.eye)}});
   j["eyes"] = eyesJson;
   ordered_json lv = ordered_json::array();
-  for (size_t i = 0; i < ladder.size(); ++i) {
-    const LevelQuality& q = quality[0][i];
+  for (size_t i = 0; i < st.ladder.size(); ++i) {
+    const LevelQuality& q = st.quality[0][i];
     ordered_json byEye = ordered_json::array();
-    for (size_t e = 0; e < eyes.size(); ++e) {
-      const LevelQuality& qe = quality[e][i];
-      byEye.push_back({{"eye", eyes[e].name},
+    for (size_t e = 0; e < st.eyes.size(); ++e) {
+      const LevelQuality& qe = st.quality[e][i];
+      byEye.push_back({{"eye", st.eyes[e].name},
                        {"psnr_carried", jsonNumber(qe.psnrCarried)},
                        {"psnr_reprojected", jsonNumber(qe.psnrReprojected)},
                        {"ssim_carried", qe.ssimCarried},
@@ -307,8 +307,8 @@ LodResult runLod(const LodRequest& req) {
                        {"background_fraction", qe.backgroundReprojected},
                        {"background_fraction_carried", qe.backgroundCarried}});
     }
-    lv.push_back({{"triangles", ladder[i]},
-                  {"percent", percentOf(ladder[i], ladder[0])},
+    lv.push_back({{"triangles", st.ladder[i]},
+                  {"percent", st.percent(i)},
                   {"ms", choice.levels[i].ms},
                   {"psnr_carried", jsonNumber(q.psnrCarried)},
                   {"psnr_reprojected", jsonNumber(q.psnrReprojected)},
@@ -320,6 +320,7 @@ LodResult runLod(const LodRequest& req) {
   }
   j["levels"] = lv;
   if (req.calibrate) {
+    const scene::CalibrationReport& cal = st.calibration;
     ordered_json cams = ordered_json::array();
     for (const scene::CameraFit& f : cal.cameras)
       cams.push_back({{"name", f.name},
@@ -343,32 +344,44 @@ LodResult runLod(const LodRequest& req) {
                         {"iou", cal.iou},
                         {"cameras", cams}};
   }
-  // The table.
-  std::string csv = "eye,triangles,percent,ms,psnr_carried,psnr_reprojected,ssim_carried,"
-                    "ssim_reprojected,background_fraction,background_fraction_carried\n";
-  std::string md = fmt::format(
-      "| level | triangles | ms (scene) | PSNR (b) | PSNR (c) | SSIM (b) | SSIM (c) | background "
-      "(c) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (size_t e = 0; e < eyes.size(); ++e)
-    for (size_t i = 0; i < ladder.size(); ++i) {
-      const LevelQuality& q = quality[e][i];
-      csv += fmt::format("{},{},{:.2f},{:.3f},{},{},{:.5f},{:.5f},{:.6f},{:.6f}\n", eyes[e].name,
-                         ladder[i], percentOf(ladder[i], ladder[0]), choice.levels[i].ms,
-                         dB(q.psnrCarried), dB(q.psnrReprojected), q.ssimCarried, q.ssimReprojected,
-                         q.backgroundReprojected, q.backgroundCarried);
-      if (e == 0)
-        md += fmt::format("| {:.1f} % | {} | {:.2f} | {} | {} | {:.4f} | {:.4f} | {:.5f} |\n",
-                          percentOf(ladder[i], ladder[0]), ladder[i], choice.levels[i].ms,
-                          dB(q.psnrCarried), dB(q.psnrReprojected), q.ssimCarried,
-                          q.ssimReprojected, q.backgroundReprojected);
-    }
+  return j;
+}
 
-  // The plot: PSNR, SSIM and the background fraction over the level, per eye.
+// The table: every eye and level as CSV, the default eye's as Markdown.
+struct Tables {
+  std::string csv, md;
+};
+Tables tables(const Study& st) {
+  Tables t;
+  t.csv = "eye,triangles,percent,ms,psnr_carried,psnr_reprojected,ssim_carried,"
+          "ssim_reprojected,background_fraction,background_fraction_carried\n";
+  t.md =
+      "| level | triangles | ms (scene) | PSNR (b) | PSNR (c) | SSIM (b) | SSIM (c) | background "
+      "(c) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (size_t e = 0; e < st.eyes.size(); ++e)
+    for (size_t i = 0; i < st.ladder.size(); ++i) {
+      const LevelQuality& q = st.quality[e][i];
+      const double ms = st.choice.levels[i].ms;
+      t.csv += fmt::format("{},{},{:.2f},{:.3f},{},{},{:.5f},{:.5f},{:.6f},{:.6f}\n",
+                           st.eyes[e].name, st.ladder[i], st.percent(i), ms, dB(q.psnrCarried),
+                           dB(q.psnrReprojected), q.ssimCarried, q.ssimReprojected,
+                           q.backgroundReprojected, q.backgroundCarried);
+      if (e == 0)
+        t.md +=
+            fmt::format("| {:.1f} % | {} | {:.2f} | {} | {} | {:.4f} | {:.4f} | {:.5f} |\n",
+                        st.percent(i), st.ladder[i], ms, dB(q.psnrCarried), dB(q.psnrReprojected),
+                        q.ssimCarried, q.ssimReprojected, q.backgroundReprojected);
+    }
+  return t;
+}
+
+// The plot: PSNR, SSIM and the background fraction over the level, per eye.
+std::vector<PlotPanel> plot(const Study& st) {
   std::vector<PlotPanel> panels(3);
   const char* titles[] = {"PSNR against (a)", "SSIM against (a)", "texels of the backdrop"};
   const char* yLabels[] = {"dB", "SSIM", "% of the object's pixels"};
   double psnrMax = 0, psnrMin = 1e9, bgMax = 0;
-  for (const auto& qe : quality)
+  for (const auto& qe : st.quality)
     for (const LevelQuality& q : qe) {
       for (double v : {q.psnrCarried, q.psnrReprojected})
         if (std::isfinite(v))
@@ -381,20 +394,20 @@ LodResult runLod(const LodRequest& req) {
     PlotPanel& pn = panels[p];
     pn.title = titles[p], pn.yLabel = yLabels[p], pn.xLabel = "level (% of the outer layer)";
     pn.logX = true, pn.xMin = 1.5, pn.xMax = 100;
-    pn.yMin = p == 0 ? std::floor(psnrMin / 5) * 5 : p == 1 ? 0.0 : 0.0;
+    pn.yMin = p == 0 ? std::floor(psnrMin / 5) * 5 : 0.0;
     pn.yMax = p == 0   ? std::ceil(psnrMax / 5) * 5 + 5
               : p == 1 ? 1.0
                        : std::max(0.01, 125.0 * bgMax);
-    for (size_t e = 0; e < eyes.size(); ++e)
+    for (size_t e = 0; e < st.eyes.size(); ++e)
       for (int variant = 0; variant < 2; ++variant) {
         PlotSeries s;
-        s.name =
-            fmt::format("{} {}", variant == 0 ? "(b) carried" : "(c) re-projected", eyes[e].name);
+        s.name = fmt::format("{} {}", variant == 0 ? "(b) carried" : "(c) re-projected",
+                             st.eyes[e].name);
         s.rgb = eyeColor[e % 3];
         s.dashed = variant == 0;
-        for (size_t i = 0; i < ladder.size(); ++i) {
-          const LevelQuality& q = quality[e][i];
-          s.x.push_back(percentOf(ladder[i], ladder[0]));
+        for (size_t i = 0; i < st.ladder.size(); ++i) {
+          const LevelQuality& q = st.quality[e][i];
+          s.x.push_back(st.percent(i));
           s.y.push_back(p == 0 ? (variant ? q.psnrReprojected : q.psnrCarried)
                         : p == 1
                             ? (variant ? q.ssimReprojected : q.ssimCarried)
@@ -403,112 +416,152 @@ LodResult runLod(const LodRequest& req) {
         pn.series.push_back(std::move(s));
       }
   }
+  return panels;
+}
 
-  // The pictures.
-  const std::vector<size_t> shown = pictureLevels(ladder);
-  Outputs out(req.outDir);
-  try {
-    const double scale = 0.75;
-    std::vector<glm::ivec4> boxes; // per eye: the object's pixels in (a), and a margin
-    for (const reference::Image& im : fullImages)
-      boxes.push_back(objectBox(im, 8));
-    for (size_t e = 0; e < eyes.size(); ++e) {
-      const glm::ivec4 box = boxes[e];
-      const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
-      Sheet sheet(int(cw * 3), int(chh * double(shown.size()) + 30));
-      Sheet bgSheet(int(cw * 3), int(chh * double(shown.size()) + 30));
-      sheet.text(fmt::format("The outer layer from the {} eye: (a) full, (b) carried, (c) "
-                             "re-projected",
-                             eyes[e].name),
-                 8, 20, 14, true);
-      bgSheet.text(fmt::format("Backdrop texels (red), {} eye", eyes[e].name), 8, 20, 14, true);
-      for (size_t r = 0; r < shown.size(); ++r) {
-        const size_t i = shown[r];
-        const double y = 30 + double(r) * chh;
-        const char* label[] = {"(a) full", "(b) carried", "(c) re-projected"};
-        const scene::TexturedMesh* tms[] = {&ph.linenTextured, &levels[i].carried,
-                                            &levels[i].reprojected};
-        for (int c = 0; c < 3; ++c) {
-          const scene::FrameSpec view = outerLayerView(frame, eyes[e].eye, size.x, size.y, *tms[c]);
-          const reference::Image im = c == 0 ? fullImages[e] : reference::renderOurs(view);
-          sheet.image(cropped(im, box), double(c) * cw + 6, y + 24, scale);
-          const LevelQuality& q = quality[e][i];
-          const std::string caption =
-              c == 0   ? fmt::format("{} ({} triangles)", label[c], ladder[0])
-              : c == 1 ? fmt::format("{} {:.1f} %: {} dB", label[c],
-                                     percentOf(ladder[i], ladder[0]), dB(q.psnrCarried))
-                       : fmt::format("{} {:.1f} %: {} dB", label[c],
-                                     percentOf(ladder[i], ladder[0]), dB(q.psnrReprojected));
-          sheet.text(caption, double(c) * cw + 6, y + 18, 12);
-          if (c > 0 || r == 0) {
-            const std::vector<uint8_t> bg = backgroundTexels(view, im, *tms[c], ph.photographs);
-            bgSheet.image(cropped(backgroundMap(im, bg), box), double(c) * cw + 6, y + 24, scale);
-            const double level = c == 0 ? 100.0 : percentOf(ladder[i], ladder[0]);
-            const double f = c == 0   ? quality[e][0].backgroundReprojected
-                             : c == 1 ? q.backgroundCarried
-                                      : q.backgroundReprojected;
-            bgSheet.text(fmt::format("{} {:.1f} %: {:.3f} %", label[c], level, 100.0 * f),
-                         double(c) * cw + 6, y + 18, 12);
-          }
+// The pictures, into out's temporary files: per eye (a), (b) and (c) at the levels shown
+// and their backdrop maps; Fig. 7.
+void pictures(const Study& st, const scene::FrameSpec& frame, const scene::Phantom& ph,
+              const std::vector<size_t>& shown, Outputs& out) {
+  const double scale = 0.75;
+  const glm::ivec2 size = st.size;
+  std::vector<glm::ivec4> boxes; // per eye: the object's pixels in (a), and a margin
+  for (const reference::Image& im : st.fullImages)
+    boxes.push_back(objectBox(im, 8));
+  for (size_t e = 0; e < st.eyes.size(); ++e) {
+    const glm::ivec4 box = boxes[e];
+    const dvec3 eye = st.eyes[e].eye;
+    const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
+    Sheet sheet(int(cw * 3), int(chh * double(shown.size()) + 30));
+    Sheet bgSheet(int(cw * 3), int(chh * double(shown.size()) + 30));
+    sheet.text(fmt::format("The outer layer from the {} eye: (a) full, (b) carried, (c) "
+                           "re-projected",
+                           st.eyes[e].name),
+               8, 20, 14, true);
+    bgSheet.text(fmt::format("Backdrop texels (red), {} eye", st.eyes[e].name), 8, 20, 14, true);
+    for (size_t r = 0; r < shown.size(); ++r) {
+      const size_t i = shown[r];
+      const double y = 30 + double(r) * chh;
+      const char* label[] = {"(a) full", "(b) carried", "(c) re-projected"};
+      const scene::TexturedMesh* tms[] = {&ph.linenTextured, &st.levels[i].carried,
+                                          &st.levels[i].reprojected};
+      for (int c = 0; c < 3; ++c) {
+        const scene::FrameSpec view = outerLayerView(frame, eye, size.x, size.y, *tms[c]);
+        const reference::Image im = c == 0 ? st.fullImages[e] : reference::renderOurs(view);
+        sheet.image(cropped(im, box), double(c) * cw + 6, y + 24, scale);
+        const LevelQuality& q = st.quality[e][i];
+        const std::string caption =
+            c == 0 ? fmt::format("{} ({} triangles)", label[c], st.ladder[0])
+            : c == 1
+                ? fmt::format("{} {:.1f} %: {} dB", label[c], st.percent(i), dB(q.psnrCarried))
+                : fmt::format("{} {:.1f} %: {} dB", label[c], st.percent(i), dB(q.psnrReprojected));
+        sheet.text(caption, double(c) * cw + 6, y + 18, 12);
+        if (c > 0 || r == 0) {
+          const std::vector<uint8_t> bg = backgroundTexels(view, im, *tms[c], ph.photographs);
+          bgSheet.image(cropped(backgroundMap(im, bg), box), double(c) * cw + 6, y + 24, scale);
+          const double level = c == 0 ? 100.0 : st.percent(i);
+          const double f = c == 0   ? st.quality[e][0].backgroundReprojected
+                           : c == 1 ? q.backgroundCarried
+                                    : q.backgroundReprojected;
+          bgSheet.text(fmt::format("{} {:.1f} %: {:.3f} %", label[c], level, 100.0 * f),
+                       double(c) * cw + 6, y + 18, 12);
         }
       }
-      sheet.writePng(out.temp(fmt::format("levels_{}.png", eyes[e].name)));
-      bgSheet.writePng(out.temp(fmt::format("background_{}.png", eyes[e].name)));
     }
-    // Fig. 7: the surface coloured by the view each triangle takes, full and at 10 %.
-    {
-      size_t tenth = 0;
-      for (size_t i = 0; i < ladder.size(); ++i)
-        if (std::abs(percentOf(ladder[i], ladder[0]) - 10.0) <
-            std::abs(percentOf(ladder[tenth], ladder[0]) - 10.0))
-          tenth = i;
-      const glm::ivec4 box = boxes[0];
-      const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
-      Sheet fig(int(std::max(cw * 2, 330.0)), int(chh + 50));
-      fig.text("The view each triangle takes (Fig. 7)", 8, 20, 14, true);
-      fig.text("frontal red, left green, right blue", 8, 38, 12);
-      const scene::TexturedMesh* tms[] = {&ph.linenTextured, &levels[tenth].reprojected};
-      for (int c = 0; c < 2; ++c) {
-        const scene::FrameSpec view = outerLayerView(frame, eyes[0].eye, size.x, size.y, *tms[c]);
-        fig.image(cropped(viewColouring(view, *tms[c]), box), double(c) * cw + 6, 74, scale);
-        fig.text(fmt::format("{} triangles ({:.1f} %)", tms[c]->mesh.triangles(),
-                             percentOf(tms[c]->mesh.triangles(), ladder[0])),
-                 double(c) * cw + 6, 66, 12);
-      }
-      fig.writePng(out.temp("fig7_views.png"));
-    }
-    writePlot(panels, out.temp("lod_plot.svg"), out.temp("lod_plot.png"));
-    std::ofstream(out.temp("lod.csv")) << csv;
-    std::ofstream(out.temp("lod.md")) << md;
-    std::ofstream(out.temp("lod.json")) << j.dump(2) << "\n";
-    out.commit();
-  } catch (const projection::InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw projection::InputError(req.outDir, 0, "", e.what());
+    sheet.writePng(out.temp(fmt::format("levels_{}.png", st.eyes[e].name)));
+    bgSheet.writePng(out.temp(fmt::format("background_{}.png", st.eyes[e].name)));
   }
+  // Fig. 7: the surface coloured by the view each triangle takes, full and at 10 %.
+  size_t tenth = 0;
+  for (size_t i = 0; i < st.ladder.size(); ++i)
+    if (std::abs(st.percent(i) - 10.0) < std::abs(st.percent(tenth) - 10.0))
+      tenth = i;
+  const glm::ivec4 box = boxes[0];
+  const double cw = std::max(box.z * scale, 150.0) + 12, chh = box.w * scale + 40;
+  Sheet fig(int(std::max(cw * 2, 330.0)), int(chh + 50));
+  fig.text("The view each triangle takes (Fig. 7)", 8, 20, 14, true);
+  fig.text("frontal red, left green, right blue", 8, 38, 12);
+  const scene::TexturedMesh* tms[] = {&ph.linenTextured, &st.levels[tenth].reprojected};
+  for (int c = 0; c < 2; ++c) {
+    const scene::FrameSpec view = outerLayerView(frame, st.eyes[0].eye, size.x, size.y, *tms[c]);
+    fig.image(cropped(viewColouring(view, *tms[c]), box), double(c) * cw + 6, 74, scale);
+    fig.text(fmt::format("{} triangles ({:.1f} %)", tms[c]->mesh.triangles(),
+                         percentOf(tms[c]->mesh.triangles(), st.ladder[0])),
+             double(c) * cw + 6, 66, 12);
+  }
+  fig.writePng(out.temp("fig7_views.png"));
+}
 
-  LodResult r;
-  r.report = j;
+// What rtb lod prints.
+std::string summary(const Study& st, const LodRequest& req, double target,
+                    const std::vector<size_t>& shown) {
+  const scene::LodChoice& choice = st.choice;
   const size_t half = shown.size() > 1 ? shown[1] : 0;
   std::string levelsTried;
   for (const scene::LodTiming& l : choice.levels)
     levelsTried += fmt::format(" {}:{:.2f}", l.triangles, l.ms);
-  r.summary = fmt::format(
+  std::string s = fmt::format(
       "rtb lod: levels tried (linen triangles: ms of the scene):{}\nrtb lod: {:g} Hz (frame time "
       "within {:.0f} % of {:.2f} ms = {:.2f} ms): {} linen triangles, {:.2f} ms{}\nrtb lod: at "
       "{:.0f} %: PSNR carried {} dB, re-projected {} dB; backdrop texels {:.4f} % at 2 %; wrote "
       "{}/lod.json, lod.csv, lod.md, lod_plot.svg, pictures",
       levelsTried, target, 100 * scene::kLodMargin, 1000.0 / target, choice.budgetMs,
       choice.levels[choice.chosen].triangles, choice.levels[choice.chosen].ms,
-      choice.met ? "" : " (no level meets it: the smallest)", percentOf(ladder[half], ladder[0]),
-      dB(quality[0][half].psnrCarried), dB(quality[0][half].psnrReprojected),
-      100.0 * quality[0].back().backgroundReprojected, req.outDir);
+      choice.met ? "" : " (no level meets it: the smallest)", st.percent(half),
+      dB(st.quality[0][half].psnrCarried), dB(st.quality[0][half].psnrReprojected),
+      100.0 * st.quality[0].back().backgroundReprojected, req.outDir);
   if (req.calibrate)
-    r.summary += fmt::format("\nrtb lod: calibration from {}: focal points within {:.2f} mm, "
-                             "pictures within {:.3f} px, silhouette IoU {:.5f}",
-                             req.cameras.empty() ? "perturbed cameras" : req.cameras,
-                             cal.focalErrorMm, cal.shiftErrorPx, cal.iou);
+    s += fmt::format("\nrtb lod: calibration from {}: focal points within {:.2f} mm, "
+                     "shifts within {:.3f} px, pictures registered within {:.3f} px, silhouette "
+                     "IoU {:.5f}",
+                     req.cameras.empty() ? "perturbed cameras" : req.cameras,
+                     st.calibration.focalErrorMm, st.calibration.shiftErrorPx,
+                     st.calibration.imageErrorPx, st.calibration.iou);
+  return s;
+}
+
+} // namespace
+
+LodResult runLod(const LodRequest& req) {
+  if (req.targetFps < 0.0 || !std::isfinite(req.targetFps) || req.targetFps > scene::kMaxTargetFps)
+    throw projection::InputError("--target-fps", 0, "",
+                                 fmt::format("{:g}: must be above 0 and at most {:g} frames per "
+                                             "second",
+                                             req.targetFps, scene::kMaxTargetFps));
+  checkOutputDirectory(req.outDir);
+  // The cameras the photographs were taken with, and those the levels are re-projected
+  // with (a camera file's, when given).
+  const std::array<scene::PhotoCamera, scene::kPhotoViews>& truth = scene::photoCameras();
+  const std::array<scene::PhotoCamera, scene::kPhotoViews> cameras =
+      req.cameras.empty() ? truth : scene::loadCameras(req.cameras);
+  FrameRequest fr = req.frame;
+  scene::FrameSpec frame = describeInputs(fr);
+  if (!frame.instance->phantom || scene::outerLayerTriangles(frame) == 0)
+    throw projection::InputError(
+        frame.sceneFile, 0, "mesh",
+        "the scene draws no phantom linen: adaptive detail is the linen's");
+  const scene::Phantom& ph = *frame.instance->phantom;
+  const double target = req.targetFps > 0.0 ? req.targetFps : 23.0;
+
+  const Study st = measure(req, frame, fr, cameras, truth, target);
+  LodResult r;
+  r.report = report(st, req, target, ph[scene::PhantomObject::Linen].triangles());
+  const Tables t = tables(st);
+  const std::vector<size_t> shown = pictureLevels(st.ladder);
+  Outputs out(req.outDir);
+  try {
+    pictures(st, frame, ph, shown, out);
+    writePlot(plot(st), out.temp("lod_plot.svg"), out.temp("lod_plot.png"));
+    std::ofstream(out.temp("lod.csv")) << t.csv;
+    std::ofstream(out.temp("lod.md")) << t.md;
+    std::ofstream(out.temp("lod.json")) << r.report.dump(2) << "\n";
+    out.commit();
+  } catch (const projection::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw projection::InputError(req.outDir, 0, "", e.what());
+  }
+  r.summary = summary(st, req, target, shown);
   return r;
 }
 

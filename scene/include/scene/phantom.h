@@ -71,6 +71,7 @@ struct Phantom {
   TexturedMesh linenTextured;
   std::vector<uint32_t> photographs; // the composite: kCompositeSize^2, packRgba8, bottom-up
   std::vector<uint8_t> silhouettes;  // the composite's mask: 1 inside a silhouette (no gutter)
+  std::vector<uint16_t> silhouetteSamples; // the same at 4 x 4 samples a texel (calibration.h)
   // The outer layer's progressive chain (scene/lod.h) down to kSmallestLevel of it, on
   // meshes[Linen]: what adaptive detail chooses its level from.
   ProgressiveChain linenChain;
