@@ -502,7 +502,8 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
       drawInto(target, outer, band, at(p));
       double wrong = 0;
       for (uint32_t k : bandPixels)
-        wrong += (target.primitive(int(k % W), int(k / W)) != raster::kNoPrimitive) != bool(mask[k]);
+        wrong +=
+            (target.primitive(int(k % W), int(k / W)) != raster::kNoPrimitive) != bool(mask[k]);
       return wrong;
     };
     Params x2 = restarted(bandCount, from, step);
