@@ -46,6 +46,19 @@ PhotoCamera magnified(PhotoCamera c, int n) {
   return c;
 }
 
+// Draws into `target` the silhouette that camera `c` sees of the triangles `indices` of `m`:
+// back faces culled, depth and primitive ids only.
+void drawSilhouette(raster::Rasterizer& rz, raster::Framebuffer& target, const Mesh& m,
+                    std::span<const uint32_t> indices, const PhotoCamera& c) {
+  raster::DrawCall d;
+  d.positions = m.positions;
+  d.indices = indices;
+  d.clipFromObject = c.clipFromBody();
+  d.state.cullBackFaces = true;
+  d.state.colorWrite = false;
+  rz.draw(target, {&d, 1}, raster::ClearValues{});
+}
+
 // Nelder-Mead on f from x0 with the initial simplex x0 + step e_i; stops when the best and
 // worst values agree and the simplex is smaller than `tol`, or after maxEvals.
 Params nelderMead(const std::function<double(const Params&)>& f, Params x0, double step, double tol,
@@ -345,13 +358,8 @@ perturbCameras(const std::array<PhotoCamera, kPhotoViews>& cams, uint64_t seed) 
 
 std::vector<uint8_t> silhouetteOf(const Mesh& outer, const PhotoCamera& cam) {
   raster::Framebuffer fb(cam.rect.z, cam.rect.w);
-  raster::DrawCall d;
-  d.positions = outer.positions;
-  d.indices = outer.indices;
-  d.clipFromObject = cam.clipFromBody();
-  d.state.cullBackFaces = true;
-  d.state.colorWrite = false;
-  raster::Rasterizer().draw(fb, {&d, 1}, raster::ClearValues{});
+  raster::Rasterizer rz;
+  drawSilhouette(rz, fb, outer, outer.indices, cam);
   const std::vector<uint32_t> prim = raster::resolvePrimitive(fb);
   std::vector<uint8_t> m(prim.size());
   for (size_t k = 0; k < prim.size(); ++k)
@@ -424,21 +432,12 @@ CameraFit fitCamera(const Mesh& outer, const Mesh& coarse, const std::vector<uin
   raster::Framebuffer fb(w, h);
   auto drawInto = [&](raster::Framebuffer& target, const Mesh& m, std::span<const uint32_t> indices,
                       const PhotoCamera& c) {
-    raster::DrawCall d;
-    d.positions = m.positions;
-    d.indices = indices;
-    d.clipFromObject = c.clipFromBody();
-    d.state.cullBackFaces = true;
-    d.state.colorWrite = false;
-    rz.draw(target, {&d, 1}, raster::ClearValues{});
+    drawSilhouette(rz, target, m, indices, c);
     ++fit.evaluations;
-  };
-  auto draw = [&](const Mesh& m, std::span<const uint32_t> indices, const PhotoCamera& c) {
-    drawInto(fb, m, indices, c);
   };
   // The pixels where the silhouette of `m` and the photograph's differ, and their IoU.
   auto differing = [&](const Mesh& m, const PhotoCamera& c, double* iou) {
-    draw(m, m.indices, c);
+    drawInto(fb, m, m.indices, c);
     size_t both = 0, either = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
