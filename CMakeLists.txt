@@ -50,6 +50,7 @@ add_subdirectory(projection)
 add_subdirectory(raster)
 add_subdirectory(scene)
 add_subdirectory(reference)
+add_subdirectory(figures)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

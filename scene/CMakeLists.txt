@@ -1,11 +1,17 @@
 # scene: meshes (strict readers of our own), images (OpenImageIO), the CT scan of the
 # mummy (volumes through Teem's nrrd, iso-surfaces by OpenVDB, decimation by OpenMesh),
-# the layered phantom, peeling, turntable, the virtual projector; (to come) level of detail, texture
-# re-projection and interaction.
+# the layered phantom, peeling, turntable, the virtual projector, level of detail, texture
+# re-projection and calibration, the digitiser template and the interpretation of strokes.
 # OpenImageIO through pkg-config: Debian's CMake package config for it refers to files
 # of other packages (the command-line tools, OpenCV's headers).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+
+# The template shipped with the project, built in (scene::defaultTemplate).
+set(RTB_DEFAULT_TEMPLATE ${PROJECT_SOURCE_DIR}/templates/gustavianum.toml)
+file(READ ${RTB_DEFAULT_TEMPLATE} RTB_DEFAULT_TEMPLATE_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RTB_DEFAULT_TEMPLATE})
+configure_file(src/default_template.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_template.cpp @ONLY)
 
 add_library(scene
   src/mesh.cpp
@@ -24,7 +30,9 @@ add_library(scene
   src/surfaces.cpp
   src/photographs.cpp
   src/lod.cpp
-  src/calibration.cpp)
+  src/calibration.cpp
+  src/interaction.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_template.cpp)
 target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(scene

@@ -22,6 +22,7 @@ add_executable(rtb_tests
   scene/phantom_test.cpp
   scene/scan_test.cpp
   scene/lod_test.cpp
+  scene/interaction_test.cpp
   scene/scene_file_test.cpp
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
@@ -31,7 +32,8 @@ add_executable(rtb_tests
   tools/explain_test.cpp
   tools/hostile_test.cpp
   tools/render_test.cpp
-  tools/lod_cli_test.cpp)
+  tools/lod_cli_test.cpp
+  tools/template_cli_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt

@@ -1,7 +1,5 @@
 # rtb: the testbed's command-line program (sub-commands in rtb/, one file each).
-# cairo draws the figure sheets and plots (rtb/sheet.h), through pkg-config.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(Cairo REQUIRED IMPORTED_TARGET cairo)
+# cairo draws the figure sheets and plots (rtb/sheet.h): PkgConfig::Cairo, found by figures/.
 add_library(rtb_commands STATIC
   rtb/explain.cpp
   rtb/render.cpp
@@ -11,10 +9,11 @@ add_library(rtb_commands STATIC
   rtb/outputs.cpp
   rtb/phantom.cpp
   rtb/lod.cpp
-  rtb/sheet.cpp)
+  rtb/sheet.cpp
+  rtb/template.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
-  PUBLIC projection raster scene reference bench_harness nlohmann_json::nlohmann_json
+  PUBLIC projection raster scene reference figures bench_harness nlohmann_json::nlohmann_json
   PRIVATE rtb_options fmt::fmt PkgConfig::Cairo)
 
 add_executable(rtb rtb/main.cpp)

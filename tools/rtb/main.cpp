@@ -24,6 +24,7 @@
 #include <rtb/lod.h>
 #include <rtb/phantom.h>
 #include <rtb/render.h>
+#include <rtb/template.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -423,6 +424,26 @@ Command addPhantom(CLI::App& app) {
           }};
 }
 
+Command addTemplate(CLI::App& app) {
+  auto req = std::make_shared<rtb::TemplateRequest>();
+  CLI::App* cmd = app.add_subcommand(
+      "template", "Draw the digitiser template to print and affix to the tablet (paper Fig. 8)");
+  cmd->add_option("--template", req->templateFile,
+                  "Template file (TOML); default: the built-in templates/gustavianum.toml");
+  cmd->add_option("--site", req->site,
+                  "Site file whose table the gallery map shows; default: the built-in site");
+  cmd->add_option("--out", req->out,
+                  "The sheet: .pdf, .svg or .png (default: template.pdf, none with --json alone)");
+  cmd->add_option("--dpi", req->dpi, "Resolution of a PNG sheet (default 150)");
+  cmd->add_flag("--json", req->json, "Print the icons as JSON (millimetres on the sheet)");
+  return {cmd, [req] {
+            if (req->out.empty() && !req->json)
+              req->out = "template.pdf";
+            std::cout << rtb::runTemplate(*req) << "\n";
+            return 0;
+          }};
+}
+
 // Runs a command, turning what it throws into the exit codes of the header.
 int runReporting(const Command& c) {
   try {
@@ -445,8 +466,9 @@ int runReporting(const Command& c) {
 int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
-  const Command commands[] = {addExplain(app),  addRender(app),  addCrosscheck(app), addBench(app),
-                              addKeystone(app), addTexture(app), addPhantom(app),    addLod(app)};
+  const Command commands[] = {addExplain(app), addRender(app),   addCrosscheck(app),
+                              addBench(app),   addKeystone(app), addTexture(app),
+                              addPhantom(app), addLod(app),      addTemplate(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
