@@ -1,7 +1,7 @@
 # The libFuzzer targets (clang only: the "fuzz" preset). Every library they reach is built
 # with coverage, ASan and UBSan (RTB_FUZZ in the top CMakeLists); tests/fuzz/run.sh builds
 # and runs them. Each target's header says what it holds for every input.
-set(RTB_FUZZERS mesh site scene matrix raster volume)
+set(RTB_FUZZERS mesh site scene matrix raster volume template)
 foreach(name IN LISTS RTB_FUZZERS)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)

@@ -14,7 +14,7 @@ fi
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
 failed=()
-for name in mesh site scene matrix raster volume; do
+for name in mesh site scene matrix raster volume template; do
   out=build/fuzz/run/$name
   mkdir -p "$out/corpus"
   dict=()
