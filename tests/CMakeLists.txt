@@ -18,6 +18,7 @@ add_executable(rtb_tests
   raster/interpolation_test.cpp
   raster/isa_test.cpp
   raster/stages_test.cpp
+  raster/blend_test.cpp
   scene/mesh_test.cpp
   scene/phantom_test.cpp
   scene/scan_test.cpp

@@ -101,8 +101,12 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
     HWY_ALIGN uint32_t rgba[kMaxN];
     hn::Store(offset, di, off);
     hn::Store(z, d, zs);
-    if (s.colorWrite)
-      hn::Store(shadePixels(d, t, in, x, y), du, rgba);
+    if (s.colorWrite) {
+      auto rgbaV = shadePixels(d, t, in, x, y);
+      if (s.blend != Blend::None) // lanes outside the box read the box's first pixel
+        rgbaV = blendPixels(d, s.blend, rgbaV, hn::GatherIndex(du, color, offset));
+      hn::Store(rgbaV, du, rgba);
+    }
     uint8_t bytes[(kMaxN + 7) / 8] = {};
     hn::StoreMaskBits(d, fmask, bytes);
     uint64_t bits = 0;
@@ -113,7 +117,8 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
       const int i = std::countr_zero(bits);
       if (writeDepth)
         depth[off[i]] = zs[i];
-      prim[off[i]] = in.primitiveId;
+      if (s.blend == Blend::None)
+        prim[off[i]] = in.primitiveId;
       if (s.colorWrite)
         color[off[i]] = rgba[i];
     }
@@ -207,9 +212,15 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
             hn::BlendedStore(z, fmask, d, depth + p);
         }
         const auto umask = hn::RebindMask(du, fmask);
-        hn::BlendedStore(hn::BitCast(du, prim), umask, du, primOut + p);
-        if (s.colorWrite)
-          hn::BlendedStore(shadePixels(d, t, in, x, y), umask, du, color + p);
+        if (s.blend == Blend::None) {
+          hn::BlendedStore(hn::BitCast(du, prim), umask, du, primOut + p);
+          if (s.colorWrite)
+            hn::BlendedStore(shadePixels(d, t, in, x, y), umask, du, color + p);
+        } else if (s.colorWrite) {
+          const auto blended =
+              blendPixels(d, s.blend, shadePixels(d, t, in, x, y), hn::LoadU(du, color + p));
+          hn::BlendedStore(blended, umask, du, color + p);
+        }
         written += hn::CountTrue(d, fmask);
       }
     }

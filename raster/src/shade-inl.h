@@ -233,6 +233,24 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
   return packColor(d, c);
 }
 
+// The fragments' packed colours blended over the pixels' (DrawState::blend, not None): in
+// single precision, in this order, then rounded as packColor does.
+template <class D, class VU = hn::Vec<hn::RebindToUnsigned<D>>>
+HWY_INLINE VU blendPixels(D d, Blend blend, VU src, VU dst) {
+  using V = hn::Vec<D>;
+  Rgba<D> s, t;
+  unpack(d, src, s.r, s.g, s.b, s.a);
+  unpack(d, dst, t.r, t.g, t.b, t.a);
+  const V a = hn::Div(s.a, hn::Set(d, 255.0f));
+  const V keep = blend == Blend::Alpha ? hn::Sub(hn::Set(d, 1.0f), a) : hn::Set(d, 1.0f);
+  Rgba<D> o;
+  o.r = hn::Add(hn::Mul(s.r, a), hn::Mul(t.r, keep));
+  o.g = hn::Add(hn::Mul(s.g, a), hn::Mul(t.g, keep));
+  o.b = hn::Add(hn::Mul(s.b, a), hn::Mul(t.b, keep));
+  o.a = hn::Add(hn::Mul(s.a, a), hn::Mul(t.a, keep));
+  return packColor(d, o);
+}
+
 } // namespace raster::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

@@ -33,14 +33,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // smallest (z - bound) over triangles whose band holds the centre.
 struct Candidates {
   std::vector<double> z1, slope1, lowInside1, lowInside2, lowBand;
+  std::vector<double> highAny; // the largest (z + bound) over inside and band triangles
   std::vector<uint32_t> id1, lowId1;
   std::vector<uint8_t> band;
 
   explicit Candidates(size_t n)
       : z1(n, kInf), slope1(n, 0.0), lowInside1(n, kInf), lowInside2(n, kInf), lowBand(n, kInf),
-        id1(n, raster::kNoPrimitive), lowId1(n, raster::kNoPrimitive), band(n, 0) {}
+        highAny(n, -kInf), id1(n, raster::kNoPrimitive), lowId1(n, raster::kNoPrimitive),
+        band(n, 0) {}
 
   void inside(size_t i, uint32_t id, double z, double slope, double low) {
+    highAny[i] = std::max(highAny[i], 2 * z - low);
     if (z < z1[i]) {
       z1[i] = z, slope1[i] = slope, id1[i] = id;
     }
@@ -51,8 +54,9 @@ struct Candidates {
       lowInside2[i] = low;
     }
   }
-  void inBand(size_t i, double low) {
+  void inBand(size_t i, double z, double low) {
     band[i] = 1;
+    highAny[i] = std::max(highAny[i], 2 * z - low);
     lowBand[i] = std::min(lowBand[i], low);
   }
   // The class of pixel i for this layer, and the expected primitive when FULL.
@@ -192,7 +196,7 @@ void addItem(const scene::FrameSpec& f, const scene::FrameItem& it, const glm::d
         const double z = win[0].z + zx * (px - win[0].x) + zy * (py - win[0].y);
         if (degenerate) {
           if (segmentDistance(px, py) <= kEdgeBand)
-            c.inBand(i, z - bound);
+            c.inBand(i, z, z - bound);
           continue;
         }
         double s = kInf;
@@ -203,7 +207,7 @@ void addItem(const scene::FrameSpec& f, const scene::FrameItem& it, const glm::d
         if (s > kEdgeBand)
           c.inside(i, id, z, slope, z - bound);
         else if (s >= 0 || segmentDistance(px, py) <= kEdgeBand)
-          c.inBand(i, z - bound);
+          c.inBand(i, z, z - bound);
       }
   }
 }
@@ -213,9 +217,12 @@ void addItem(const scene::FrameSpec& f, const scene::FrameItem& it, const glm::d
 Coverage classify(const scene::FrameSpec& f) {
   const glm::dmat4 clipFromWorld = detail::clipFromWorld(f.site);
   const size_t n = static_cast<size_t>(f.width) * f.height;
-  Candidates front(n), back(n);
+  Candidates front(n), back(n), blended(n);
   for (const scene::FrameItem& it : f.items)
-    addItem(f, it, clipFromWorld, it.background ? back : front);
+    addItem(f, it, clipFromWorld,
+            it.blend != raster::Blend::None ? blended
+            : it.background                 ? back
+                                            : front);
   Coverage cov;
   cov.width = f.width, cov.height = f.height;
   cov.cls.assign(n, PixelClass::None);
@@ -233,6 +240,16 @@ Coverage classify(const scene::FrameSpec& f) {
                                                 : PixelClass::None;
       if (c == PixelClass::Full)
         cov.prim[i] = back.id1[i];
+    }
+    // Blended items change the colour but not the surface: partial on their edges, and
+    // where their depth could tie with the surface's (the depth test may go either way).
+    if (blended.band[i])
+      c = PixelClass::Partial;
+    else if (blended.id1[i] != raster::kNoPrimitive && front.id1[i] != raster::kNoPrimitive) {
+      const double frontLow = front.z1[i] - depthBound(front.slope1[i], 1);
+      const double frontHigh = front.z1[i] + depthBound(front.slope1[i], 1);
+      if (blended.lowInside1[i] <= frontHigh && blended.highAny[i] >= frontLow)
+        c = PixelClass::Partial;
     }
     cov.cls[i] = c;
   }

@@ -99,8 +99,9 @@ private:
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
     for (unsigned g = 0; g < layers_.size(); ++g) {
       const Layer& l = layers_[g];
-      if (l.item->background != background)
-        continue;
+      if (l.item->background != background || l.item->blend != raster::Blend::None)
+        continue; // blended items (particles) are not surfaces: ids and depth are the opaque
+                  // items'
       RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
       float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
           geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), l.world.size()));

@@ -398,6 +398,8 @@ void GlRenderer::Impl::pass(bool ids) {
   const float clear = ids ? 1.0f : 0.0f; // ids: kNoPrimitive
   glClearColor(clear, clear, clear, 1.0f);
   glClearDepth(1.0);
+  glDepthMask(GL_TRUE); // glClear honours the mask the last item left
+  glDisable(GL_BLEND);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   for (size_t i = 0; i < f.items.size(); ++i) {
     const scene::FrameItem& it = f.items[i];
@@ -412,7 +414,16 @@ void GlRenderer::Impl::pass(bool ids) {
       glClipPlane(GL_CLIP_PLANE0 + static_cast<GLenum>(k), &it.planes[k][0]);
       glEnable(GL_CLIP_PLANE0 + static_cast<GLenum>(k));
     }
-    glDepthMask(it.background ? GL_FALSE : GL_TRUE);
+    const bool blended = it.blend != raster::Blend::None;
+    if (ids && blended)
+      continue; // a blended item leaves the id to the surface behind it
+    glDepthMask(it.background || blended ? GL_FALSE : GL_TRUE);
+    if (blended) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, it.blend == raster::Blend::Alpha ? GL_ONE_MINUS_SRC_ALPHA : GL_ONE);
+    } else {
+      glDisable(GL_BLEND);
+    }
     if (it.cullBackFaces) // GL's default: counter-clockwise in window coordinates is front
       glEnable(GL_CULL_FACE);
     else

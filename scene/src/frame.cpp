@@ -223,7 +223,8 @@ std::vector<raster::DrawCall> drawCalls(const FrameSpec& f) {
     }
     d.state.shading = it.shading;
     d.state.color = it.color;
-    d.state.depthWrite = !it.background;
+    d.state.depthWrite = !it.background && it.blend == raster::Blend::None;
+    d.state.blend = it.blend;
     d.state.cullBackFaces = it.cullBackFaces;
     d.state.colorWrite = f.colorWrites;
     d.state.texture = f.texture.get();

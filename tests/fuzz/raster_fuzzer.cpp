@@ -5,8 +5,8 @@
 //  - fan: a fan of triangles around a point of the viewport whose outer vertices lie far
 //    outside it (up to 3e4 viewports away), each vertex at its own w in [2^-20, 2^20]:
 //    the fan covers the viewport, so every pixel must be covered exactly once;
-//  - raw: any floats as positions and matrix (NaN, infinities, 1e38, w <= 0): no crash,
-//    no NaN or infinity in the depth buffer.
+//  - raw: any floats as positions and matrix (NaN, infinities, 1e38, w <= 0), drawn twice,
+//    the second time blended or not: no crash, no NaN or infinity in the depth buffer.
 // Every input is drawn on a SIMD target, thread count and tile size taken from the input,
 // and must give the same framebuffer, bit for bit, as the scalar target on one thread.
 #include <algorithm>
@@ -166,6 +166,9 @@ void rawCase(Bytes& in, const Options& o) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
       clipFromObject[c][r] = in.f32();
+  // The same triangles drawn a second time, blended over the first (or not).
+  const Blend blend = static_cast<Blend>(in.u8() % 3);
+  const glm::vec4 colour(in.unit(), in.unit(), in.unit(), in.unit());
   rtest::Mesh m;
   while (in.more() && m.positions.size() < 3 * 64) {
     glm::vec3 v[3];
@@ -177,7 +180,11 @@ void rawCase(Bytes& in, const Options& o) {
   d.clipPlaneMask = in.u8();
   for (auto& plane : d.clipPlanes)
     plane = glm::dvec4(in.f32(), in.f32(), in.f32(), in.f32());
-  drawChecked({d}, o);
+  DrawCall over = d;
+  over.state.blend = blend;
+  over.state.color = colour;
+  over.state.depthWrite = blend == Blend::None;
+  drawChecked({d, over}, o);
 }
 
 } // namespace

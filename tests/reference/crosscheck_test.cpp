@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <random>
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <rtb/crosscheck.h>
 
 #include <projection/site.h>
@@ -371,4 +373,70 @@ TEST_CASE("image difference and the heat maps rtb keystone writes", "[reference]
   const std::vector<uint8_t> flat = scene::heatMap({3.0, 3.0, 3.0, 3.0}, 2, 2, 3.0, 3.0);
   for (size_t k = 0; k < 4; ++k)
     REQUIRE(std::equal(flat.begin() + 4 * k, flat.begin() + 4 * k + 4, lo));
+}
+
+TEST_CASE("blended particles: ours and GL agree in colour, and the surfaces under them stay the "
+          "oracles'",
+          "[reference][blend]") {
+  scene::FrameSpec f = scene::describeFrame(
+      scene::meshScene(std::string(RTB_SOURCE_DIR) + "/tests/scene/data/tetrahedron.off"),
+      projection::defaultSite(), 320, 240);
+  // The near plane is the window's: the mesh sunk 30 cm under it, and three layers of
+  // overlapping square particles 1 to 6 cm under the window, over the mesh, drawn after the
+  // surfaces: two blended by alpha, one additive.
+  const projection::Window& w = f.site.site.viewing.window;
+  f.items.back().worldFromObject =
+      glm::translate(glm::dmat4(1.0), -0.3 * glm::normalize(w.normal)) *
+      f.items.back().worldFromObject;
+  const scene::FrameSpec opaque = f;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const struct {
+    raster::Blend blend;
+    glm::vec4 color;
+  } layers[] = {{raster::Blend::Alpha, {1.0f, 0.5f, 0.1f, 0.6f}},
+                {raster::Blend::Alpha, {0.2f, 0.9f, 0.4f, 0.3f}},
+                {raster::Blend::Additive, {0.5f, 0.2f, 0.8f, 0.5f}}};
+  for (const auto& layer : layers) {
+    scene::Mesh quads;
+    for (int i = 0; i < 40; ++i) {
+      const glm::dvec3 c =
+          w.centre + glm::dvec3((unit(rng) - 0.5) * 0.5 * w.width,
+                                (unit(rng) - 0.5) * 0.8 * w.height, -0.01 - 0.05 * unit(rng));
+      const double r = 0.02 + 0.06 * unit(rng);
+      const uint32_t base = static_cast<uint32_t>(quads.positions.size());
+      for (const glm::dvec2 k :
+           {glm::dvec2(-1, -1), glm::dvec2(1, -1), glm::dvec2(1, 1), glm::dvec2(-1, 1)})
+        quads.positions.emplace_back(c + r * glm::dvec3(k, 0.0));
+      for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u})
+        quads.indices.push_back(base + k);
+    }
+    scene::addMesh(f, std::move(quads), "particles", layer.color);
+    scene::FrameItem& it = f.items.back();
+    it.worldFromObject = glm::dmat4(1.0); // made in the world frame
+    it.shading = raster::Shading::Flat;
+    it.blend = layer.blend;
+  }
+  const Coverage cov = classify(f);
+  const Image ours = renderOurs(f), gl = renderGl(f), embree = renderEmbree(f);
+  const Comparison g = compare(f, cov, ours, gl, 2);
+  INFO(fmt::format("GL: {} full mismatches, {} none, colour over 1: {} of {}, over 2: {}, max {}",
+                   g.fullMismatches, g.noneMismatches, g.colorOver1, g.colorCompared, g.colorOver2,
+                   g.colorMax));
+  REQUIRE(g.ok());
+  // Embree traces the surfaces only: its ids and depths are those under the particles.
+  const Comparison e = compare(f, cov, ours, embree, 1);
+  REQUIRE(e.coverageOk());
+  REQUIRE(e.depthOk());
+  // The particles were there and compared: pixels whose colour they changed, away from their
+  // edges, in the thousands; the ids and depth are those of the frame without them.
+  const Image bare = renderOurs(opaque);
+  size_t blendedCompared = 0;
+  for (size_t i = 0; i < ours.color.size(); ++i) {
+    REQUIRE(ours.prim[i] == bare.prim[i]);
+    REQUIRE(ours.depth[i] == bare.depth[i]);
+    blendedCompared += ours.color[i] != bare.color[i] && cov.cls[i] != PixelClass::Partial;
+  }
+  INFO(blendedCompared << " pixels blended and compared");
+  REQUIRE(blendedCompared > 5000);
 }

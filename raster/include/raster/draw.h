@@ -27,6 +27,13 @@ enum class Shading {
   Textured, // texture * the draw's colour, times the Lambert term when normals are given
 };
 
+// How a fragment's colour meets the pixel's (GL's glBlendFunc, on every channel alike, the
+// results rounded to RGBA8 and clamped): None writes it; Alpha is (SRC_ALPHA,
+// ONE_MINUS_SRC_ALPHA), src a + dst (1 - a); Additive is (SRC_ALPHA, ONE), src a + dst. a is
+// the fragment's alpha after shading, as stored in RGBA8 (its byte / 255). A blended
+// fragment leaves the primitive id to the surface behind it.
+enum class Blend { None, Alpha, Additive };
+
 enum class TextureFilter { Nearest, Bilinear };
 enum class TextureWrap { Repeat, ClampToEdge };
 
@@ -55,6 +62,7 @@ struct DrawState {
   DepthFunc depthFunc = DepthFunc::Less;
   bool depthWrite = true;
   bool colorWrite = true;
+  Blend blend = Blend::None;
   bool cullBackFaces = false;
   Shading shading = Shading::Flat;
   glm::vec4 color{1.0f};             // in [0, 1]

@@ -31,6 +31,10 @@ struct FrameItem {
   // Drawn before everything else and writing no depth, so that whatever is drawn later
   // covers it: the table top. At most one background item, the first.
   bool background = false;
+  // Blended over what is drawn before it (raster::Blend): writes no depth and no primitive
+  // id (particles). The oracles' coverage is of the opaque items; a blended item's edges
+  // and depth ties make pixels partial (reference/compare.h).
+  raster::Blend blend = raster::Blend::None;
   bool cullBackFaces = false;      // a closed mesh: its back faces are never visible
   std::vector<glm::dvec4> planes;  // user clip planes in the object's frame, keep dot >= 0
   glm::dvec3 lightObject{0, 0, 1}; // unit, towards the light, in the object's frame
