@@ -32,6 +32,7 @@ add_library(scene
   src/lod.cpp
   src/calibration.cpp
   src/interaction.cpp
+  src/particles.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_template.cpp)
 target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

@@ -24,6 +24,7 @@ add_executable(rtb_tests
   scene/scan_test.cpp
   scene/lod_test.cpp
   scene/interaction_test.cpp
+  scene/particles_test.cpp
   scene/scene_file_test.cpp
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
