@@ -57,6 +57,24 @@ void addMesh(FrameSpec& f, Mesh mesh, std::string name, glm::vec4 color) {
   light(f);
 }
 
+void applyPose(FrameSpec& f, const Scene& sc, const PhantomPose& pose) {
+  const Phantom* ph = f.instance ? f.instance->phantom.get() : nullptr;
+  if (f.items.size() < sc.meshes.size() + 1)
+    throw std::invalid_argument("scene::applyPose: the frame has fewer items than the scene");
+  for (size_t i = 0; i < sc.meshes.size(); ++i) {
+    const SceneMesh& sm = sc.meshes[i];
+    if (!sm.phantom)
+      continue;
+    FrameItem& it = f.items[i + 1]; // after the table top
+    if (!ph || it.name != phantomObjects()[static_cast<size_t>(*sm.phantom)].name)
+      throw std::invalid_argument("scene::applyPose: the frame is not of this scene");
+    Placement placed = placeObject(*ph, f.site.viewing, sm, pose);
+    it.worldFromObject = placed.worldFromObject;
+    it.planes = std::move(placed.planes);
+  }
+  light(f);
+}
+
 void texturizeAll(FrameSpec& f) {
   for (FrameItem& it : f.items) {
     if (it.background)

@@ -18,6 +18,43 @@ glm::dmat4 turntable(const projection::Viewing& w, double degrees) {
   return m;
 }
 
+PhantomPose poseOf(const Scene& scene) {
+  PhantomPose pose;
+  pose.lateral = scene.lateral;
+  pose.turntableDeg = scene.turntableDeg;
+  pose.popup = scene.popup;
+  pose.popupT = scene.popupT;
+  for (const SceneMesh& m : scene.meshes)
+    if (m.phantom)
+      pose.peel[static_cast<size_t>(*m.phantom)] = m.peel;
+  return pose;
+}
+
+namespace {
+
+glm::dmat4 shiftOf(const SceneMesh& sm, const projection::Viewing& w) {
+  glm::dmat4 t(1.0);
+  t[3] = glm::dvec4(sm.translate.x * w.h + sm.translate.y * w.u + sm.translate.z * w.n, 1.0);
+  return t;
+}
+
+} // namespace
+
+Placement placeObject(const Phantom& phantom, const projection::Viewing& w, const SceneMesh& sm,
+                      const PhantomPose& pose) {
+  Placement p;
+  const glm::dmat4 scale = glm::dmat4(glm::dmat3(sm.scale));
+  const glm::dmat4 popup = pose.popup == sm.phantom
+                               ? popupTransform(phantom, *sm.phantom, pose.popupT)
+                               : glm::dmat4(1.0);
+  const glm::dmat4 bodyFromObject = popup * scale;
+  p.worldFromObject = shiftOf(sm, w) * placePhantom(phantom, w, pose.turntableDeg) * bodyFromObject;
+  // Peel planes belong to the body, whatever moves the object within it.
+  for (const glm::dvec4& plane : peelPlanes(phantom, *sm.phantom, pose))
+    p.planes.push_back(plane * bodyFromObject);
+  return p;
+}
+
 SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
   SceneInstance inst;
   auto fail = [&](size_t i, const std::string& key, const std::string& why) {
@@ -59,11 +96,7 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
           meshAtLevel(linen, inst.phantom->linenChain, scene.lodTriangles), photoCameras()));
   }
   const glm::dmat4 turn = turntable(w, scene.turntableDeg);
-  PhantomPose pose;
-  pose.lateral = scene.lateral;
-  for (const SceneMesh& m : scene.meshes)
-    if (m.phantom)
-      pose.peel[static_cast<size_t>(*m.phantom)] = m.peel;
+  const PhantomPose pose = poseOf(scene);
 
   std::map<std::string, const Mesh*> loaded; // a file named twice is read once
   uint64_t drawn = 0;
@@ -71,26 +104,16 @@ SceneInstance instantiate(const Scene& scene, const projection::Viewing& w) {
     const SceneMesh& sm = scene.meshes[i];
     DrawItem item;
     const glm::dmat4 scale = glm::dmat4(glm::dmat3(sm.scale));
-    const glm::dmat4 shift = [&] {
-      glm::dmat4 t(1.0);
-      t[3] = glm::dvec4(sm.translate.x * w.h + sm.translate.y * w.u + sm.translate.z * w.n, 1.0);
-      return t;
-    }();
+    const glm::dmat4 shift = shiftOf(sm, w);
     Material material = materialNamed("bone").value();
     if (sm.phantom) {
       const PhantomObjectInfo& info = phantomObjects()[static_cast<size_t>(*sm.phantom)];
       item.name = std::string(info.name);
       item.mesh = &(*inst.phantom)[*sm.phantom];
       material = info.material;
-      const glm::dmat4 popup = scene.popup == sm.phantom
-                                   ? popupTransform(*inst.phantom, *sm.phantom, scene.popupT)
-                                   : glm::dmat4(1.0);
-      const glm::dmat4 bodyFromObject = popup * scale;
-      item.worldFromObject =
-          shift * placePhantom(*inst.phantom, w, scene.turntableDeg) * bodyFromObject;
-      // Peel planes belong to the body, whatever moves the object within it.
-      for (const glm::dvec4& plane : peelPlanes(*inst.phantom, *sm.phantom, pose))
-        item.planes.push_back(plane * bodyFromObject);
+      Placement placed = placeObject(*inst.phantom, w, sm, pose);
+      item.worldFromObject = placed.worldFromObject;
+      item.planes = std::move(placed.planes);
       if (*sm.phantom == PhantomObject::Linen) { // drawn with the photographs
         const TexturedMesh& tm = inst.outerLayer ? *inst.outerLayer : inst.phantom->linenTextured;
         item.mesh = &tm.mesh;

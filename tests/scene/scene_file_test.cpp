@@ -1,5 +1,6 @@
 // Scene files: the shipped default, the round trip, every bad input, and what a scene
 // does to the drawing (turntable, pop-up, peeling, materials).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -7,6 +8,7 @@
 
 #include <projection/errors.h>
 #include <projection/site.h>
+#include <scene/frame.h>
 #include <scene/instance.h>
 #include <scene/scene_file.h>
 
@@ -131,4 +133,35 @@ TEST_CASE("a scene's turntable, pop-up, peel and materials reach the draw items"
   bad.meshes[0].peel = 0.5;
   const SceneInstance fileInst = instantiate(bad, sp.viewing);
   REQUIRE(fileInst.items[0].planes.size() == 1);
+}
+
+TEST_CASE("applyPose moves a frame's phantom items as a scene with that pose places them",
+          "[scene][scenefile][interaction]") {
+  Scene s = defaultScene();
+  s.phantomTriangles = 8192;
+  s.meshes[3].translate = glm::dvec3(0.01, 0.02, -0.03);
+  s.meshes[3].scale = 1.25;
+  const projection::Site site = projection::defaultSite();
+  scene::FrameSpec f = scene::describeFrame(s, site, 64, 48);
+  // Another pose, as strokes would make it.
+  Scene posed = s;
+  posed.turntableDeg = -37.5;
+  posed.lateral = 0.4;
+  posed.popup = PhantomObject::Liver;
+  posed.popupT = 0.3;
+  for (size_t i = 0; i < posed.meshes.size(); ++i)
+    posed.meshes[i].peel = 0.05 * double(i);
+  scene::applyPose(f, s, poseOf(posed));
+  const scene::FrameSpec want = scene::describeFrame(posed, site, 64, 48);
+  REQUIRE(f.items.size() == want.items.size());
+  for (size_t i = 0; i < f.items.size(); ++i) {
+    INFO(f.items[i].name);
+    REQUIRE(f.items[i].worldFromObject == want.items[i].worldFromObject);
+    REQUIRE(f.items[i].planes == want.items[i].planes);
+    REQUIRE(f.items[i].lightObject == want.items[i].lightObject);
+  }
+  REQUIRE(poseOf(s).peel[size_t(PhantomObject::Linen)] == 0.5);
+  Scene reversed = s; // the same objects in another order: not the frame's scene
+  std::reverse(reversed.meshes.begin(), reversed.meshes.end());
+  REQUIRE_THROWS_AS(scene::applyPose(f, reversed, poseOf(s)), std::invalid_argument);
 }

@@ -71,6 +71,13 @@ FrameSpec describeFrame(const Scene& scene, const projection::Site& site, int wi
 // the meshes stay where they are.
 FrameSpec withSite(const FrameSpec& frame, const projection::Site& site);
 
+// The frame's phantom items moved to `pose` (peel fractions, lateral plane, turntable,
+// pop-up): their transforms and clip planes as describeFrame gives them for `scene` in that
+// pose. `scene` is the one the frame was described from (its items in its order, after the
+// table top). Cheap: nothing is built. Throws std::invalid_argument for a frame of another
+// scene.
+void applyPose(FrameSpec& frame, const Scene& scene, const PhantomPose& pose);
+
 // Adds a mesh of the caller's (a generated sphere, say), placed on the window as a mesh file
 // is (scene::placeOnWindow), Lambert shaded in `color`, after the other items.
 void addMesh(FrameSpec& frame, Mesh mesh, std::string name, glm::vec4 color);

@@ -40,6 +40,18 @@ struct SceneInstance {
 // lod_triangles) for what cannot be drawn.
 SceneInstance instantiate(const Scene& scene, const projection::Viewing& window);
 
+// The pose a scene describes: its peel fractions, lateral plane, turntable and pop-up.
+PhantomPose poseOf(const Scene& scene);
+
+// Where a phantom object of the scene lies in a pose, and its clip planes (object frame):
+// what instantiate gives its item.
+struct Placement {
+  glm::dmat4 worldFromObject{1.0};
+  std::vector<glm::dvec4> planes;
+};
+Placement placeObject(const Phantom& phantom, const projection::Viewing& window,
+                      const SceneMesh& mesh, const PhantomPose& pose);
+
 // A rotation by `degrees` about the window normal through the window centre.
 glm::dmat4 turntable(const projection::Viewing& window, double degrees);
 
