@@ -51,6 +51,7 @@ add_subdirectory(raster)
 add_subdirectory(scene)
 add_subdirectory(reference)
 add_subdirectory(figures)
+add_subdirectory(installation)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

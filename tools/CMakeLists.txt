@@ -10,10 +10,11 @@ add_library(rtb_commands STATIC
   rtb/phantom.cpp
   rtb/lod.cpp
   rtb/sheet.cpp
-  rtb/template.cpp)
+  rtb/template.cpp
+  rtb/installation.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands
-  PUBLIC projection raster scene reference figures bench_harness nlohmann_json::nlohmann_json
+  PUBLIC projection raster scene reference figures installation bench_harness nlohmann_json::nlohmann_json
   PRIVATE rtb_options fmt::fmt PkgConfig::Cairo)
 
 add_executable(rtb rtb/main.cpp)

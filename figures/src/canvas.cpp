@@ -110,6 +110,40 @@ Canvas::Canvas(const std::string& path, Format format, glm::dvec2 sizeMm, double
   cairo_paint(m.cr);
 }
 
+Canvas::Canvas(glm::dvec2 sizeMm, double dpi) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.format = Format::Png;
+  m.heightMm = sizeMm.y;
+  const double scale = dpi / 25.4;
+  m.surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24,
+                                         static_cast<int>(std::lround(sizeMm.x * scale)),
+                                         static_cast<int>(std::lround(sizeMm.y * scale)));
+  check(cairo_surface_status(m.surface), "an image in memory");
+  m.cr = cairo_create(m.surface);
+  cairo_scale(m.cr, scale, scale);
+  cairo_set_source_rgb(m.cr, 1, 1, 1);
+  cairo_paint(m.cr);
+}
+
+std::vector<uint32_t> Canvas::pixels(int& width, int& height) {
+  Impl& m = *impl_;
+  cairo_surface_flush(m.surface);
+  width = cairo_image_surface_get_width(m.surface);
+  height = cairo_image_surface_get_height(m.surface);
+  const int stride = cairo_image_surface_get_stride(m.surface);
+  const unsigned char* data = cairo_image_surface_get_data(m.surface);
+  std::vector<uint32_t> out(static_cast<size_t>(width) * static_cast<size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    const auto* row = reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride);
+    for (int x = 0; x < width; ++x) {
+      const uint32_t p = row[x]; // 0x00RRGGBB
+      out[static_cast<size_t>(y) * width + x] =
+          ((p >> 16) & 0xFFu) | (p & 0xFF00u) | ((p & 0xFFu) << 16) | 0xFF000000u;
+    }
+  }
+  return out;
+}
+
 Canvas::~Canvas() {
   cairo_destroy(impl_->cr);
   cairo_surface_destroy(impl_->surface);
@@ -206,6 +240,8 @@ void Canvas::finish() {
     return;
   m.finished = true;
   check(cairo_status(m.cr), m.path);
+  if (m.path.empty()) // in memory
+    return;
   if (m.format == Format::Png)
     check(cairo_surface_write_to_png(m.surface, m.path.c_str()), m.path);
   cairo_surface_finish(m.surface);

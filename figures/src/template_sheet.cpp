@@ -171,9 +171,9 @@ TableOnMap tableOf(const projection::ViewingInput& v) {
   return t;
 }
 
-void drawTemplate(const scene::DigitiserTemplate& tpl, const std::string& path, Format format,
-                  double dpi, const TableOnMap& tableOnMap) {
-  Canvas c(path, format, tpl.sizeMm, dpi);
+namespace {
+
+void drawSheet(Canvas& c, const scene::DigitiserTemplate& tpl, const TableOnMap& tableOnMap) {
   const dvec2 size = tpl.sizeMm;
   c.polyline({{1, 1}, {size.x - 1, 1}, {size.x - 1, size.y - 1}, {1, size.y - 1}}, kGrey, 0.3,
              true);
@@ -216,7 +216,24 @@ void drawTemplate(const scene::DigitiserTemplate& tpl, const std::string& path, 
   for (double x : {8.0, 58.0})
     c.polyline({{x, 4.5}, {x, 7.5}}, kInk, 0.4);
   c.text(fmt::format("50 mm: print at 100 % ({:g} x {:g} mm)", size.x, size.y), {62, 5}, 2.4, kInk);
+}
+
+} // namespace
+
+void drawTemplate(const scene::DigitiserTemplate& tpl, const std::string& path, Format format,
+                  double dpi, const TableOnMap& tableOnMap) {
+  Canvas c(path, format, tpl.sizeMm, dpi);
+  drawSheet(c, tpl, tableOnMap);
   c.finish();
+}
+
+SheetImage templateImage(const scene::DigitiserTemplate& tpl, double dpi,
+                         const TableOnMap& tableOnMap) {
+  Canvas c(tpl.sizeMm, dpi);
+  drawSheet(c, tpl, tableOnMap);
+  SheetImage im;
+  im.rgba = c.pixels(im.width, im.height);
+  return im;
 }
 
 } // namespace figures

@@ -19,8 +19,8 @@ constexpr glm::vec3 kCold[] = {
 
 } // namespace
 
-std::vector<Segment> planeCut(const Mesh& mesh, const glm::dvec4& plane) {
-  std::vector<Segment> out;
+std::vector<CutSegment> planeCut(const Mesh& mesh, const glm::dvec4& plane) {
+  std::vector<CutSegment> out;
   const glm::dvec3 n(plane);
   auto dist = [&](uint32_t i) { return glm::dot(n, glm::dvec3(mesh.positions[i])) + plane.w; };
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -47,11 +47,11 @@ std::vector<Segment> planeCut(const Mesh& mesh, const glm::dvec4& plane) {
 ParticleSystem::ParticleSystem(ParticleParams params, uint64_t seed)
     : params_(params), rng_(seed) {}
 
-void ParticleSystem::burst(const std::vector<Segment>& segments, const glm::dvec3& away,
+void ParticleSystem::burst(const std::vector<CutSegment>& segments, const glm::dvec3& away,
                            const glm::dvec3& up) {
   std::vector<double> cumulative;
   double total = 0;
-  for (const Segment& s : segments)
+  for (const CutSegment& s : segments)
     cumulative.push_back(total += glm::length(s[1] - s[0]));
   if (!(total > 0) || params_.perBurst <= 0)
     return;
@@ -60,7 +60,7 @@ void ParticleSystem::burst(const std::vector<Segment>& segments, const glm::dvec
     const double at = uniform(rng_) * total;
     const size_t k = static_cast<size_t>(
         std::lower_bound(cumulative.begin(), cumulative.end(), at) - cumulative.begin());
-    const Segment& s = segments[std::min(k, segments.size() - 1)];
+    const CutSegment& s = segments[std::min(k, segments.size() - 1)];
     const double before = k == 0 ? 0.0 : cumulative[k - 1];
     const double len = glm::length(s[1] - s[0]);
     const double f = len > 0 ? std::clamp((at - before) / len, 0.0, 1.0) : 0.0;

@@ -21,9 +21,9 @@ Mesh cube() {
   return m;
 }
 
-double distanceToCut(const std::vector<Segment>& cut, const glm::dvec3& p) {
+double distanceToCut(const std::vector<CutSegment>& cut, const glm::dvec3& p) {
   double best = 1e30;
-  for (const Segment& s : cut) {
+  for (const CutSegment& s : cut) {
     const glm::dvec3 d = s[1] - s[0];
     const double t = std::clamp(glm::dot(p - s[0], d) / glm::dot(d, d), 0.0, 1.0);
     best = std::min(best, glm::length(p - (s[0] + t * d)));
@@ -36,10 +36,10 @@ double distanceToCut(const std::vector<Segment>& cut, const glm::dvec3& p) {
 TEST_CASE("a plane's cut through a mesh is the polygon where it crosses the surface",
           "[scene][particles]") {
   const Mesh m = cube();
-  const std::vector<Segment> cut = planeCut(m, {0, 0, 1, -0.25}); // z = 0.25
+  const std::vector<CutSegment> cut = planeCut(m, {0, 0, 1, -0.25}); // z = 0.25
   REQUIRE(cut.size() == 8); // two triangles on each of the four side faces
   double length = 0;
-  for (const Segment& s : cut) {
+  for (const CutSegment& s : cut) {
     REQUIRE(s[0].z == Approx(0.25));
     REQUIRE(s[1].z == Approx(0.25));
     length += glm::length(s[1] - s[0]);
@@ -47,14 +47,14 @@ TEST_CASE("a plane's cut through a mesh is the polygon where it crosses the surf
   REQUIRE(length == Approx(4.0)); // the square's perimeter
   // Through a diagonal vertex plane: x + y = 1 crosses the cube in a rectangle 1 by sqrt 2.
   double diag = 0;
-  for (const Segment& s : planeCut(m, {1, 1, 0, -1}))
+  for (const CutSegment& s : planeCut(m, {1, 1, 0, -1}))
     diag += glm::length(s[1] - s[0]);
   REQUIRE(diag == Approx(2.0 + 2.0 * std::sqrt(2.0)));
   REQUIRE(planeCut(m, {0, 0, 1, -2}).empty()); // beyond the mesh
 }
 
 TEST_CASE("a burst is born on the cut, flies under gravity, fades and dies", "[scene][particles]") {
-  const std::vector<Segment> cut = planeCut(cube(), {0, 0, 1, -0.5});
+  const std::vector<CutSegment> cut = planeCut(cube(), {0, 0, 1, -0.5});
   ParticleParams params;
   params.perBurst = 500;
   ParticleSystem ps(params, 7);

@@ -20,6 +20,7 @@
 #include <rtb/bench.h>
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
+#include <rtb/installation.h>
 #include <rtb/keystone.h>
 #include <rtb/lod.h>
 #include <rtb/phantom.h>
@@ -444,6 +445,62 @@ Command addTemplate(CLI::App& app) {
           }};
 }
 
+Command addInstallation(CLI::App& app) {
+  struct State {
+    rtb::InstallationRequest request;
+    std::string size, isa = "best";
+    bool noOverlay = false;
+  };
+  auto st = std::make_shared<State>();
+  installation::AppOptions& a = st->request.app;
+  CLI::App* cmd = app.add_subcommand(
+      "installation", "The live installation: the projector image and the template, in windows");
+  cmd->add_option("--scene", a.live.sceneFile, "Scene file (TOML); default: the built-in scene");
+  cmd->add_option("--site", a.live.siteFile,
+                  "Site file (TOML); default: the scene's, else the built-in default");
+  cmd->add_option("--template", a.live.templateFile,
+                  "Template file (TOML); default: the built-in templates/gustavianum.toml");
+  cmd->add_option("--target-fps", a.live.targetFps,
+                  "Choose the linen's level at start-up for this frame rate (docs/adaptive.md)")
+      ->check(CLI::Range(0.0, scene::kMaxTargetFps));
+  cmd->add_option("--size", st->size, "Projector image WxH (default: the projector's)");
+  cmd->add_option("--isa", st->isa, "Our rasteriser's SIMD target (default best)")
+      ->check(CLI::IsMember({"scalar", "sse4", "avx2", "avx512", "best"}, CLI::ignore_case));
+  cmd->add_option("--threads", a.live.raster.threads, "Our rasteriser's threads (0: all cores)")
+      ->check(CLI::Range(0, raster::kMaxThreads));
+  cmd->add_option("--script", st->request.script,
+                  "Pen samples, JSON lines {\"t\", \"x_mm\", \"y_mm\", \"down\"}, fed as the "
+                  "pointer's events");
+  cmd->add_option("--frames", a.frames, "Stop after this many frames");
+  cmd->add_option("--seconds", a.seconds, "Stop after this many seconds")
+      ->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--dump", st->request.dump,
+                  "At the end write state.json, frame.png and template.png into this directory");
+  cmd->add_flag("--fullscreen", a.fullscreen, "The projector window fullscreen");
+  cmd->add_option("--display", a.display, "The projector's display (default 0)");
+  cmd->add_flag("--no-overlay", st->noOverlay, "Start without the frame-time overlay");
+  cmd->add_option("--screenshots", a.screenshots,
+                  "Where the screenshot key writes (default: the current directory)");
+  cmd->add_option("--seed", a.live.seed, "Seed of the particles (default 1)");
+  cmd->footer("Keys:\n" + installation::keyHelp());
+  return {cmd, [st] {
+            installation::AppOptions& o = st->request.app;
+            o.overlay = !st->noOverlay;
+            o.live.raster.isa = raster::parseIsa(lower(st->isa)).value();
+            if (!raster::isaSupported(o.live.raster.isa))
+              throw UsageError(fmt::format("--isa {}: this CPU does not support it",
+                                           raster::toString(o.live.raster.isa)));
+            if (!st->size.empty())
+              parseSize(st->size, o.live.width, o.live.height);
+            if (o.live.targetFps < 0.0 ||
+                (o.live.targetFps == 0.0 && st->request.app.live.targetFps != 0.0))
+              throw UsageError("--target-fps: must be above 0");
+            const auto parallelism = allowThreads(o.live.raster.threads);
+            std::cout << rtb::runInstallation(st->request) << "\n";
+            return 0;
+          }};
+}
+
 // Runs a command, turning what it throws into the exit codes of the header.
 int runReporting(const Command& c) {
   try {
@@ -466,9 +523,9 @@ int runReporting(const Command& c) {
 int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
-  const Command commands[] = {addExplain(app), addRender(app),   addCrosscheck(app),
-                              addBench(app),   addKeystone(app), addTexture(app),
-                              addPhantom(app), addLod(app),      addTemplate(app)};
+  const Command commands[] = {
+      addExplain(app), addRender(app),  addCrosscheck(app), addBench(app),    addKeystone(app),
+      addTexture(app), addPhantom(app), addLod(app),        addTemplate(app), addInstallation(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

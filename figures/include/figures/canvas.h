@@ -2,6 +2,7 @@
 // by cairo. What the figures of the project draw on.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,8 @@ public:
   // A page of size_mm written to `path` (PNG at `dpi`). Throws std::runtime_error when
   // cairo cannot make the surface.
   Canvas(const std::string& path, Format format, glm::dvec2 sizeMm, double dpi = 150);
+  // A page of size_mm in memory, at `dpi` (read back with pixels()).
+  Canvas(glm::dvec2 sizeMm, double dpi);
   ~Canvas();
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
@@ -50,6 +53,10 @@ public:
   // Writes the file (PNG; PDF and SVG are written as they are drawn) and closes it.
   // Throws std::runtime_error naming the path when cairo reports an error.
   void finish();
+
+  // An in-memory page's pixels, RGBA8 packed as raster::packRgba8 (red in the low byte),
+  // rows top-down.
+  std::vector<uint32_t> pixels(int& width, int& height);
 
 private:
   struct Impl;

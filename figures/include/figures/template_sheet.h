@@ -3,7 +3,9 @@
 // reference in green, the strokes' directions as arrows, the capture bands dashed.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <figures/canvas.h>
 #include <glm/glm.hpp>
@@ -26,5 +28,14 @@ TableOnMap tableOf(const projection::ViewingInput& window);
 // table on it. Throws std::runtime_error when the file cannot be written.
 void drawTemplate(const scene::DigitiserTemplate& tpl, const std::string& path, Format format,
                   double dpi = 150, const TableOnMap& table = {});
+
+// The sheet as an image in memory at `dpi` (what the installation's template window shows):
+// RGBA8 packed as raster::packRgba8, rows top-down.
+struct SheetImage {
+  int width = 0, height = 0;
+  std::vector<uint32_t> rgba;
+};
+SheetImage templateImage(const scene::DigitiserTemplate& tpl, double dpi,
+                         const TableOnMap& table = {});
 
 } // namespace figures

@@ -17,11 +17,11 @@
 
 namespace scene {
 
-using Segment = std::array<glm::dvec3, 2>;
+using CutSegment = std::array<glm::dvec3, 2>;
 
 // Where the plane (dot(plane, (p, 1)) = 0) crosses the mesh: one segment per triangle it
 // cuts (a triangle lying in the plane gives none), in the mesh's frame.
-std::vector<Segment> planeCut(const Mesh& mesh, const glm::dvec4& plane);
+std::vector<CutSegment> planeCut(const Mesh& mesh, const glm::dvec4& plane);
 
 struct ParticleParams {
   int perBurst = 300;          // particles born by one burst
@@ -46,7 +46,7 @@ public:
   // perBurst particles at points along the segments (world frame), spread in proportion to
   // their lengths, launched along `away` (unit: the side the plane took away, where nothing
   // hides them) and `up`, with random spread. Nothing when the segments have no length.
-  void burst(const std::vector<Segment>& segments, const glm::dvec3& away, const glm::dvec3& up);
+  void burst(const std::vector<CutSegment>& segments, const glm::dvec3& away, const glm::dvec3& up);
   // Moves every particle on by dt seconds (gravity along -up), ages it, removes the dead.
   void step(double dt, const glm::dvec3& up);
   void clear() { particles_.clear(); }

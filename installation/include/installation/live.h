@@ -1,0 +1,90 @@
+// The live model of the installation, without a window: the scene in its site, the
+// template, the interaction state, the particles, and the frame our rasteriser draws every
+// frame (pre-warped by the site's keystone). The SDL windows (app.h) and the tests drive it
+// alike: pen samples in, time passing, frames out.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <projection/site.h>
+#include <raster/framebuffer.h>
+#include <raster/pipeline.h>
+#include <scene/frame.h>
+#include <scene/interaction.h>
+#include <scene/particles.h>
+#include <scene/scene_file.h>
+
+namespace installation {
+
+struct LiveOptions {
+  std::string sceneFile;     // empty: the built-in default scene
+  std::string siteFile;      // empty: the scene's site, else the built-in default
+  std::string templateFile;  // empty: the built-in templates/gustavianum.toml
+  int width = 0, height = 0; // the projector image; 0: the projector's resolution
+  double targetFps = 0;      // > 0: the linen's level chosen for it at start-up
+  raster::RasterOptions raster;
+  uint64_t seed = 1; // of the particles
+  scene::ParticleParams particles = {.perBurst = 80};
+};
+
+class Live {
+public:
+  // Loads the scene, site and template; throws projection::InputError for bad input.
+  explicit Live(const LiveOptions& options);
+  ~Live();
+  Live(const Live&) = delete;
+  Live& operator=(const Live&) = delete;
+
+  const scene::DigitiserTemplate& sheet() const { return sheet_; }
+  const scene::InteractionState& state() const { return state_; }
+  const scene::FrameSpec& frame() const { return frame_; }
+  const projection::Site& site() const { return site_; }
+  const scene::ParticleSystem& particles() const { return particles_; }
+  // Gallery hits whose eye the site could not project for (kept the eye before).
+  int eyesRefused() const { return eyesRefused_; }
+  // The scene's linen level chosen at start-up for the target frame rate, if one was asked.
+  const std::optional<scene::LodChoice>& lod() const { return frame_.lod; }
+
+  // One pen sample: interpreted (scene::applyPen), a particle burst along each clip plane it
+  // moved, the eye and the pose taken into the frame.
+  scene::PenEffect pen(const scene::PenSample& sample);
+  // dt seconds pass: the pop-up animation and the particles move on.
+  void advance(double dt);
+  // Back to the scene's own pose and the site's eye, no particles.
+  void reset();
+
+  // Draws the frame into the framebuffer (the projector image, pre-warped) and returns it.
+  const raster::Framebuffer& render(raster::FrameStats* stats = nullptr);
+
+private:
+  void burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody);
+  void setEye(const glm::dvec3& eye);
+
+  LiveOptions options_;
+  scene::Scene scene_;
+  projection::Site site_;
+  scene::DigitiserTemplate sheet_;
+  scene::FrameSpec frame_;
+  scene::InteractionState state_;
+  scene::InteractionState initial_;
+  scene::ParticleSystem particles_;
+  raster::Rasterizer rasterizer_;
+  raster::Framebuffer fb_;
+  std::vector<glm::vec3> quadPositions_;
+  std::vector<glm::vec4> quadColours_;
+  std::vector<uint32_t> quadIndices_;
+  int eyesRefused_ = 0;
+};
+
+// The state as state.json gives it (docs/installation.md), with the run's counts.
+struct RunCounts {
+  uint64_t frames = 0;
+  double msMedian = 0, drawMsMedian = 0;
+};
+std::string stateJson(const Live& live, const RunCounts& counts);
+
+} // namespace installation

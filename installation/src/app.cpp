@@ -1,0 +1,347 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <SDL.h>
+#include <cairo.h>
+#include <figures/template_sheet.h>
+#include <fmt/format.h>
+#include <installation/app.h>
+
+#include <projection/errors.h>
+#include <raster/resolve.h>
+#include <scene/image_io.h>
+
+namespace installation {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty())
+    return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+[[noreturn]] void sdlFail(const std::string& what) {
+  throw std::runtime_error(fmt::format("SDL: {}: {}", what, SDL_GetError()));
+}
+
+struct Sdl {
+  Sdl() {
+    if (SDL_Init(SDL_INIT_VIDEO) != 0)
+      sdlFail("cannot start the video subsystem");
+  }
+  ~Sdl() { SDL_Quit(); }
+  Sdl(const Sdl&) = delete;
+  Sdl& operator=(const Sdl&) = delete;
+};
+
+struct Window {
+  SDL_Window* w = nullptr;
+  explicit Window(SDL_Window* window) : w(window) {}
+  ~Window() {
+    if (w)
+      SDL_DestroyWindow(w);
+  }
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  uint32_t id() const { return SDL_GetWindowID(w); }
+};
+
+// An image of `w` x `h` fitted into a window of `W` x `H`, aspect kept, centred.
+SDL_Rect letterbox(int W, int H, int w, int h) {
+  const double s = std::min(double(W) / w, double(H) / h);
+  const int rw = std::max(1, int(std::lround(w * s))), rh = std::max(1, int(std::lround(h * s)));
+  return {(W - rw) / 2, (H - rh) / 2, rw, rh};
+}
+
+// Shows a top-down RGBA8 image in the window, letterboxed; returns where it went.
+SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, int h) {
+  SDL_Surface* dst = SDL_GetWindowSurface(win);
+  if (!dst)
+    sdlFail("no window surface");
+  SDL_Surface* src = SDL_CreateRGBSurfaceWithFormatFrom(const_cast<uint32_t*>(pixels.data()), w, h,
+                                                        32, w * 4, SDL_PIXELFORMAT_RGBA32);
+  if (!src)
+    sdlFail("cannot wrap the image");
+  SDL_FillRect(dst, nullptr, SDL_MapRGB(dst->format, 0, 0, 0));
+  SDL_Rect r = letterbox(dst->w, dst->h, w, h);
+  if (r.w == w && r.h == h)
+    SDL_BlitSurface(src, nullptr, dst, &r);
+  else
+    SDL_BlitScaled(src, nullptr, dst, &r);
+  SDL_FreeSurface(src);
+  SDL_UpdateWindowSurface(win);
+  return r;
+}
+
+// The framebuffer's colour, rows top-down, packed RGBA8.
+void topDown(const raster::Framebuffer& fb, std::vector<uint8_t>& bottomUp,
+             std::vector<uint32_t>& out) {
+  bottomUp = raster::resolveColor(fb);
+  const int w = fb.width(), h = fb.height();
+  out.resize(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&out[size_t(h - 1 - y) * w], &bottomUp[size_t(y) * w * 4], size_t(w) * 4);
+}
+
+// Lines of text in a dark box at the top left of a top-down RGBA8 image, drawn with cairo
+// and composited over it.
+void overlay(std::vector<uint32_t>& image, int w, int h, const std::vector<std::string>& lines) {
+  const double size = std::max(11.0, h / 48.0);
+  const int boxH = std::min(h, int(std::ceil(size * 1.35 * double(lines.size()) + size * 0.8)));
+  const int boxW = std::min(w, int(size * 46));
+  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, boxW, boxH);
+  cairo_t* cr = cairo_create(s);
+  cairo_set_source_rgba(cr, 0, 0, 0, 0.6);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "monospace", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_set_source_rgb(cr, 1, 1, 0.85);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    cairo_move_to(cr, size * 0.5, size * (1.2 + 1.35 * double(i)));
+    cairo_show_text(cr, lines[i].c_str());
+  }
+  cairo_destroy(cr);
+  cairo_surface_flush(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  for (int y = 0; y < boxH; ++y)
+    for (int x = 0; x < boxW; ++x) {
+      const uint32_t p = reinterpret_cast<const uint32_t*>(data + size_t(y) * stride)[x];
+      const uint32_t a = p >> 24; // premultiplied ARGB
+      uint32_t& d = image[size_t(y) * w + x];
+      auto mix = [&](uint32_t src, uint32_t dst) { return src + dst * (255 - a) / 255; };
+      const uint32_t r = mix((p >> 16) & 0xFF, d & 0xFF), g = mix((p >> 8) & 0xFF, (d >> 8) & 0xFF),
+                     b = mix(p & 0xFF, (d >> 16) & 0xFF);
+      d = r | (g << 8) | (b << 16) | 0xFF000000u;
+    }
+  cairo_surface_destroy(s);
+}
+
+// A cross at the pen's place on the template picture: red while down.
+void penMark(std::vector<uint32_t>& image, int w, int h, int x, int y, bool down) {
+  const uint32_t c = down ? 0xFF2020E0u : 0xFF808080u; // RGBA8 packed: red or grey
+  for (int k = -8; k <= 8; ++k)
+    for (int t = -1; t <= 1; ++t) {
+      if (x + k >= 0 && x + k < w && y + t >= 0 && y + t < h)
+        image[size_t(y + t) * w + x + k] = c;
+      if (x + t >= 0 && x + t < w && y + k >= 0 && y + k < h)
+        image[size_t(y + k) * w + x + t] = c;
+    }
+}
+
+std::vector<uint8_t> bottomUpBytes(const std::vector<uint32_t>& topDownImage, int w, int h) {
+  std::vector<uint8_t> out(size_t(w) * h * 4);
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&out[size_t(h - 1 - y) * w * 4], &topDownImage[size_t(y) * w], size_t(w) * 4);
+  return out;
+}
+
+} // namespace
+
+std::string keyHelp() {
+  return "Esc, q  quit\n"
+         "r       reset (the scene's pose, the site's eye)\n"
+         "o       overlay on or off\n"
+         "s       screenshot of the projector image (PNG)\n"
+         "f       projector window fullscreen or windowed\n"
+         "h       these keys on the projector image\n";
+}
+
+AppResult runApp(const AppOptions& o) {
+  Live live(o.live); // bad input fails before any window opens
+  Sdl sdl;
+  const int displays = SDL_GetNumVideoDisplays();
+  if (o.display < 0 || o.display >= std::max(displays, 1))
+    throw projection::InputError("<command line>", 0, "--display",
+                                 fmt::format("{}: there {} {} display{} (0 to {})", o.display,
+                                             displays == 1 ? "is" : "are", displays,
+                                             displays == 1 ? "" : "s", displays - 1));
+  const int W = live.frame().width, H = live.frame().height;
+  const uint32_t projectorFlags = o.fullscreen ? uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u;
+  Window projector(SDL_CreateWindow(
+      "rtb installation: projector", int(SDL_WINDOWPOS_CENTERED_DISPLAY(o.display)),
+      int(SDL_WINDOWPOS_CENTERED_DISPLAY(o.display)), W, H, projectorFlags | SDL_WINDOW_RESIZABLE));
+  if (!projector.w)
+    sdlFail("cannot open the projector window");
+  // The template at its scale; the sheet's picture redrawn when the window's size changes.
+  const glm::dvec2 sheetMm = live.sheet().sizeMm;
+  const figures::TableOnMap table = figures::tableOf(live.site().viewing);
+  Window tplWindow(SDL_CreateWindow(
+      "rtb installation: template", 0, 0, int(std::lround(sheetMm.x * o.templatePxPerMm)),
+      int(std::lround(sheetMm.y * o.templatePxPerMm)), SDL_WINDOW_RESIZABLE));
+  if (!tplWindow.w)
+    sdlFail("cannot open the template window");
+  figures::SheetImage sheet;
+  auto redrawSheet = [&] {
+    int tw = 0, th = 0;
+    SDL_GetWindowSize(tplWindow.w, &tw, &th);
+    const double pxPerMm = std::max(0.5, std::min(tw / sheetMm.x, th / sheetMm.y));
+    sheet = figures::templateImage(live.sheet(), 25.4 * pxPerMm, table);
+  };
+  redrawSheet();
+  SDL_Rect sheetRect{0, 0, sheet.width, sheet.height};
+
+  AppResult result;
+  bool quit = false, showOverlay = o.overlay, showKeys = false;
+  bool mouseDown = false;
+  glm::dvec2 penMm(-1.0);
+  size_t next = 0;
+  const double scriptEnd = o.script.empty() ? 0.0 : o.script.back().t + scene::kPopupSeconds + 0.3;
+  std::vector<double> intervals, draws;
+  std::vector<uint8_t> bottomUp;
+  std::vector<uint32_t> frame, tplPicture;
+  const Clock::time_point start = Clock::now();
+  double last = 0.0, lastFrame = 0.0;
+  int shot = 0;
+  auto toMm = [&](int x, int y) {
+    return glm::dvec2((x - sheetRect.x + 0.5) / sheetRect.w * sheetMm.x,
+                      (1.0 - (y - sheetRect.y + 0.5) / sheetRect.h) * sheetMm.y);
+  };
+  while (!quit) {
+    const double now = secondsSince(start);
+    SDL_Event e;
+    while (SDL_PollEvent(&e)) {
+      switch (e.type) {
+      case SDL_QUIT:
+        quit = true;
+        break;
+      case SDL_WINDOWEVENT:
+        if (e.window.event == SDL_WINDOWEVENT_CLOSE)
+          quit = true;
+        if (e.window.event == SDL_WINDOWEVENT_SIZE_CHANGED && e.window.windowID == tplWindow.id())
+          redrawSheet();
+        break;
+      case SDL_KEYDOWN:
+        switch (e.key.keysym.sym) {
+        case SDLK_ESCAPE:
+        case SDLK_q:
+          quit = true;
+          break;
+        case SDLK_r:
+          live.reset();
+          break;
+        case SDLK_o:
+          showOverlay = !showOverlay;
+          break;
+        case SDLK_h:
+          showKeys = !showKeys;
+          break;
+        case SDLK_f: {
+          const bool full = SDL_GetWindowFlags(projector.w) & SDL_WINDOW_FULLSCREEN_DESKTOP;
+          SDL_SetWindowFullscreen(projector.w, full ? 0u : uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP));
+          break;
+        }
+        case SDLK_s: {
+          const std::string path = fmt::format("{}/installation-{:04d}.png", o.screenshots, ++shot);
+          try {
+            scene::writeRgba8(path, W, H, bottomUp);
+            result.screenshots.push_back(path);
+          } catch (const std::exception& err) {
+            fmt::print(stderr, "rtb installation: screenshot: {}\n", err.what());
+          }
+          break;
+        }
+        default:
+          break;
+        }
+        break;
+      case SDL_MOUSEBUTTONDOWN:
+      case SDL_MOUSEBUTTONUP:
+        if (e.button.windowID == tplWindow.id() && e.button.button == SDL_BUTTON_LEFT) {
+          mouseDown = e.type == SDL_MOUSEBUTTONDOWN;
+          penMm = toMm(e.button.x, e.button.y);
+          live.pen({now, penMm, mouseDown});
+        }
+        break;
+      case SDL_MOUSEMOTION:
+        if (e.motion.windowID == tplWindow.id()) {
+          penMm = toMm(e.motion.x, e.motion.y);
+          if (mouseDown)
+            live.pen({now, penMm, true});
+        }
+        break;
+      default:
+        break;
+      }
+    }
+    // The script's samples that are due, through the same path.
+    while (next < o.script.size() && o.script[next].t <= now) {
+      penMm = o.script[next].mm;
+      mouseDown = o.script[next].down;
+      live.pen(o.script[next++]);
+    }
+    live.advance(now - last);
+    last = now;
+
+    const Clock::time_point t0 = Clock::now();
+    const raster::Framebuffer& fb = live.render();
+    draws.push_back(secondsSince(t0) * 1e3);
+    topDown(fb, bottomUp, frame);
+    if (showOverlay || showKeys) {
+      std::vector<std::string> lines;
+      if (showOverlay) {
+        const double ms = median(intervals.size() > 60
+                                     ? std::vector<double>(intervals.end() - 60, intervals.end())
+                                     : intervals);
+        lines.push_back(fmt::format("frame {:.1f} ms ({:.0f} Hz), draw {:.1f} ms", ms,
+                                    ms > 0 ? 1e3 / ms : 0.0, draws.back()));
+        lines.push_back(fmt::format("linen {} triangles, {} particles",
+                                    scene::outerLayerTriangles(live.frame()),
+                                    live.particles().size()));
+        const glm::dvec3 eye = live.state().eye;
+        lines.push_back(fmt::format("eye ({:.2f}, {:.2f}, {:.2f}) m, keystone {}", eye.x, eye.y,
+                                    eye.z, projection::toString(live.site().keystone)));
+        lines.push_back("h: keys");
+      }
+      if (showKeys) {
+        const std::string keys = keyHelp();
+        for (size_t a = 0, b; a < keys.size(); a = b + 1) {
+          b = keys.find('\n', a);
+          lines.push_back(keys.substr(a, b - a));
+        }
+      }
+      overlay(frame, W, H, lines);
+    }
+    present(projector.w, frame, W, H);
+    tplPicture = sheet.rgba;
+    int tw = 0, th = 0;
+    SDL_GetWindowSize(tplWindow.w, &tw, &th);
+    sheetRect = letterbox(tw, th, sheet.width, sheet.height);
+    if (penMm.x >= 0)
+      penMark(tplPicture, sheet.width, sheet.height, int(penMm.x / sheetMm.x * sheet.width),
+              int((1.0 - penMm.y / sheetMm.y) * sheet.height), mouseDown);
+    present(tplWindow.w, tplPicture, sheet.width, sheet.height);
+
+    const double end = secondsSince(start);
+    if (result.counts.frames > 0)
+      intervals.push_back((end - lastFrame) * 1e3);
+    lastFrame = end;
+    ++result.counts.frames;
+    if ((o.frames > 0 && result.counts.frames >= o.frames) || (o.seconds > 0 && end >= o.seconds) ||
+        (o.scripted && o.frames == 0 && o.seconds == 0 && next == o.script.size() &&
+         end >= scriptEnd))
+      quit = true;
+  }
+  result.counts.msMedian = median(intervals);
+  result.counts.drawMsMedian = median(draws);
+  result.stateJson = stateJson(live, result.counts);
+  result.width = W;
+  result.height = H;
+  result.frameRgba = bottomUp; // the last frame, without the overlay
+  result.templateWidth = sheet.width;
+  result.templateHeight = sheet.height;
+  result.templateRgba = bottomUpBytes(tplPicture, sheet.width, sheet.height);
+  return result;
+}
+
+} // namespace installation

@@ -1,0 +1,160 @@
+#include <algorithm>
+#include <exception>
+
+#include <installation/live.h>
+#include <nlohmann/json.hpp>
+
+#include <projection/errors.h>
+#include <scene/instance.h>
+
+namespace installation {
+
+namespace {
+
+scene::Scene loadSceneOf(const LiveOptions& o) {
+  scene::Scene s = o.sceneFile.empty() ? scene::defaultScene() : scene::loadScene(o.sceneFile);
+  if (o.targetFps > 0) {
+    s.targetFps = o.targetFps;
+    s.lodTriangles = 0;
+  }
+  return s;
+}
+
+projection::Site loadSiteOf(const LiveOptions& o, const scene::Scene& s) {
+  const std::string file = !o.siteFile.empty() ? o.siteFile : s.resolve(s.site);
+  return file.empty() ? projection::defaultSite() : projection::loadSite(file);
+}
+
+} // namespace
+
+Live::Live(const LiveOptions& o)
+    : options_(o), scene_(loadSceneOf(o)), site_(loadSiteOf(o, scene_)),
+      sheet_(o.templateFile.empty() ? scene::defaultTemplate()
+                                    : scene::loadTemplate(o.templateFile)),
+      particles_(o.particles, o.seed), rasterizer_(o.raster), fb_(1, 1) {
+  frame_ = scene::describeFrame(scene_, site_, o.width, o.height);
+  if (scene_.targetFps > 0 && scene::outerLayerTriangles(frame_) > 0)
+    scene::adaptOuterLayer(frame_, scene_.targetFps, o.raster);
+  fb_ = raster::Framebuffer(frame_.width, frame_.height);
+  initial_.pose = scene::poseOf(scene_);
+  initial_.eye = site_.viewing.eye;
+  initial_.popupWanted = initial_.pose.popup;
+  state_ = initial_;
+}
+
+Live::~Live() = default;
+
+void Live::setEye(const glm::dvec3& eye) {
+  projection::Site s = site_;
+  s.viewing.eye = eye;
+  try {
+    frame_ = scene::withSite(frame_, s); // the projection for that eye, as rtb explain gives it
+  } catch (const std::exception&) {
+    ++eyesRefused_; // an eye the site cannot use (behind the window, ...): the old one stays
+    state_.eye = frame_.site.viewing.VP;
+  }
+}
+
+void Live::burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody) {
+  const scene::Phantom* ph = frame_.instance ? frame_.instance->phantom.get() : nullptr;
+  if (!ph)
+    return;
+  const glm::dmat4 worldFromBody =
+      scene::placePhantom(*ph, frame_.site.viewing, state_.pose.turntableDeg);
+  std::vector<scene::CutSegment> cut = scene::planeCut((*ph)[object], plane);
+  for (scene::CutSegment& s : cut)
+    for (glm::dvec3& p : s)
+      p = glm::dvec3(worldFromBody * glm::dvec4(p, 1.0));
+  const glm::dvec3 away = glm::normalize(glm::dvec3(worldFromBody * glm::dvec4(awayBody, 0.0)));
+  particles_.burst(cut, away, frame_.site.viewing.n);
+}
+
+scene::PenEffect Live::pen(const scene::PenSample& sample) {
+  const scene::PenEffect e = scene::applyPen(sheet_, state_, sample);
+  if (e.changed == 0)
+    return e;
+  if (e.changed & scene::PenEffect::Eye)
+    setEye(state_.eye);
+  if (const scene::Phantom* ph = frame_.instance ? frame_.instance->phantom.get() : nullptr) {
+    // The plane that moved alone, in the body frame (scene::peelPlanes of a pose that has
+    // only it).
+    if ((e.changed & scene::PenEffect::Peel) && e.peeled) {
+      scene::PhantomPose only;
+      only.peel[static_cast<size_t>(*e.peeled)] = state_.pose.peel[static_cast<size_t>(*e.peeled)];
+      for (const glm::dvec4& plane : scene::peelPlanes(*ph, *e.peeled, only))
+        burst(*e.peeled, plane, {0, -1, 0}); // peeled from the feet end
+    }
+    if (e.changed & scene::PenEffect::Lateral) {
+      scene::PhantomPose only;
+      only.lateral = state_.pose.lateral;
+      for (const glm::dvec4& plane : scene::peelPlanes(*ph, scene::PhantomObject::Linen, only))
+        burst(scene::PhantomObject::Linen, plane, {-1, 0, 0}); // peeled from the -x side
+    }
+  }
+  scene::applyPose(frame_, scene_, state_.pose);
+  return e;
+}
+
+void Live::advance(double dt) {
+  if (scene::advance(state_, dt))
+    scene::applyPose(frame_, scene_, state_.pose);
+  particles_.step(dt, frame_.site.viewing.n);
+}
+
+void Live::reset() {
+  state_ = initial_;
+  particles_.clear();
+  setEye(state_.eye);
+  scene::applyPose(frame_, scene_, state_.pose);
+}
+
+const raster::Framebuffer& Live::render(raster::FrameStats* stats) {
+  std::vector<raster::DrawCall> draws = scene::drawCalls(frame_);
+  particles_.quads(frame_.site.viewing.VP, quadPositions_, quadColours_, quadIndices_);
+  if (!quadIndices_.empty()) {
+    raster::DrawCall d;
+    d.positions = quadPositions_;
+    d.colors = quadColours_;
+    d.indices = quadIndices_;
+    d.clipFromObject = frame_.site.clipFromWorld; // the particles live in the world frame
+    d.eyeFromObject = frame_.site.viewing.viewFromWorld;
+    d.state.shading = raster::Shading::Gouraud;
+    d.state.blend = options_.particles.blend;
+    d.state.depthWrite = false;
+    d.primitiveBase = frame_.primitives();
+    draws.push_back(d);
+  }
+  const raster::FrameStats s = rasterizer_.draw(fb_, draws, raster::ClearValues{});
+  if (stats)
+    *stats = s;
+  return fb_;
+}
+
+std::string stateJson(const Live& live, const RunCounts& counts) {
+  nlohmann::ordered_json j;
+  const scene::InteractionState& s = live.state();
+  nlohmann::ordered_json peel;
+  for (const scene::PhantomObjectInfo& o : scene::phantomObjects())
+    peel[std::string(o.name)] = s.pose.peel[static_cast<size_t>(o.object)];
+  j["peel"] = peel;
+  j["lateral"] = s.pose.lateral;
+  j["turntable_deg"] = s.pose.turntableDeg;
+  j["eye"] = {s.eye.x, s.eye.y, s.eye.z};
+  nlohmann::ordered_json popup;
+  popup["object"] = s.pose.popup
+                        ? nlohmann::ordered_json(std::string(
+                              scene::phantomObjects()[static_cast<size_t>(*s.pose.popup)].name))
+                        : nlohmann::ordered_json(nullptr);
+  popup["t"] = s.pose.popupT;
+  j["popup"] = popup;
+  j["particles"] = live.particles().size();
+  j["frames"] = counts.frames;
+  j["ms_median"] = counts.msMedian;
+  j["draw_ms_median"] = counts.drawMsMedian;
+  j["eyes_refused"] = live.eyesRefused();
+  if (live.lod())
+    j["linen_triangles"] = scene::outerLayerTriangles(live.frame());
+  return j.dump(2) + "\n";
+}
+
+} // namespace installation
