@@ -28,6 +28,7 @@ add_executable(rtb_tests
   scene/scene_file_test.cpp
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
+  installation/live_test.cpp
   tools/bench_cli_test.cpp
   tools/crosscheck_cli_test.cpp
   tools/keystone_cli_test.cpp
@@ -35,9 +36,10 @@ add_executable(rtb_tests
   tools/hostile_test.cpp
   tools/render_test.cpp
   tools/lod_cli_test.cpp
-  tools/template_cli_test.cpp)
+  tools/template_cli_test.cpp
+  tools/installation_cli_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rtb_tests PRIVATE projection raster scene reference rtb_commands rtb_options
+target_link_libraries(rtb_tests PRIVATE projection raster scene reference installation rtb_commands rtb_options
                                         Catch2::Catch2 nlohmann_json::nlohmann_json fmt::fmt
                                         PkgConfig::OpenImageIO TBB::tbb embree OpenMeshCore)
 target_compile_definitions(rtb_tests PRIVATE
@@ -69,3 +71,9 @@ add_test(NAME "package: a project of its own builds against the installed rtb pa
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package -DCXX=${CMAKE_CXX_COMPILER}
                  -DFLAGS=${RTB_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+
+# The template window's own event path: the real X pointer under Xvfb (xdotool).
+add_test(NAME "installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installation/x11_pointer_test.sh $<TARGET_FILE:rtb>)
+set_tests_properties("installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
+                     PROPERTIES ENVIRONMENT "RTB_CACHE_DIR=${RTB_TEST_CACHE_DIR}")

@@ -1,0 +1,140 @@
+// The live model without a window: strokes move the frame's planes and eye, start particle
+// bursts that the rasteriser blends into the frame; scripts and their bad input.
+#include <catch2/catch.hpp>
+#include <installation/live.h>
+#include <installation/script.h>
+
+#include <projection/errors.h>
+#include <scene/instance.h>
+
+#include "test_util.h"
+
+using namespace installation;
+
+namespace {
+
+LiveOptions small() {
+  LiveOptions o;
+  o.width = 256;
+  o.height = 192;
+  o.raster = {.isa = raster::Isa::Scalar, .threads = 1};
+  return o;
+}
+
+size_t differing(const raster::Framebuffer& a, const raster::Framebuffer& b) {
+  size_t n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      n += a.color(x, y) != b.color(x, y);
+  return n;
+}
+
+} // namespace
+
+TEST_CASE("a peel stroke moves the linen's plane in the frame and bursts particles along its cut",
+          "[installation]") {
+  Live live(small());
+  const raster::Framebuffer before = live.render();
+  REQUIRE(live.state().pose.peel[size_t(scene::PhantomObject::Linen)] == 0.5); // the scene's
+  const scene::TemplateIcon& linen = *live.sheet().find("linen");
+  const glm::dvec2 at = linen.start + 0.2 * (linen.end - linen.start) + glm::dvec2(4, 0);
+  const scene::PenEffect e = live.pen({0.0, at, true});
+  REQUIRE(e.changed == scene::PenEffect::Peel);
+  REQUIRE(live.state().pose.peel[size_t(scene::PhantomObject::Linen)] == Approx(0.2));
+  REQUIRE(live.particles().size() == 80);
+  // The frame's linen has the plane a scene with that peel gives it.
+  scene::Scene posed = scene::defaultScene();
+  posed.meshes.back().peel = live.state().pose.peel[size_t(scene::PhantomObject::Linen)];
+  const scene::Placement want =
+      scene::placeObject(*live.frame().instance->phantom, live.frame().site.viewing,
+                         posed.meshes.back(), scene::poseOf(posed));
+  REQUIRE(live.frame().items.back().planes == want.planes);
+  // The particles are born on the cut (world frame: the linen's plane there).
+  const glm::dmat4 worldFromBody = live.frame().items.back().worldFromObject;
+  const glm::dvec4 planeWorld = want.planes[0] * glm::inverse(worldFromBody);
+  for (const scene::Particle& p : live.particles().particles())
+    REQUIRE(std::abs(glm::dot(planeWorld, glm::dvec4(p.position, 1.0))) < 1e-9);
+  // Drawn, blended: the peeled frame with particles differs from the peeled frame without.
+  raster::Framebuffer withParticles = live.render();
+  live.advance(10.0); // every particle dies
+  REQUIRE(live.particles().size() == 0);
+  const raster::Framebuffer without = live.render();
+  REQUIRE(differing(withParticles, without) > 50);
+  REQUIRE(differing(without, before) > 500); // the peel itself
+  // Reset: the scene's pose again, no particles.
+  live.reset();
+  REQUIRE(live.state().pose.peel[size_t(scene::PhantomObject::Linen)] == 0.5);
+  REQUIRE(differing(live.render(), before) == 0);
+}
+
+TEST_CASE("a gallery hit re-projects the frame for the new eye; an eye the site refuses is kept "
+          "out",
+          "[installation]") {
+  Live live(small());
+  const scene::TemplateIcon& g = *live.sheet().find("gallery");
+  // Ring 4, to the left of the table: (-3.1, 0) m, eye 3.8 m up.
+  live.pen({0.0, g.centre + glm::dvec2(-3.1 / g.metresPerMm, 0.0), true});
+  live.pen({0.1, g.centre, false});
+  REQUIRE(live.state().eye.x == Approx(-3.1));
+  REQUIRE(live.state().eye.z == 3.8);
+  projection::Site s = live.site();
+  s.viewing.eye = live.state().eye;
+  REQUIRE(live.frame().site.clipFromWorld == projection::projectSite(s).clipFromWorld);
+  REQUIRE(live.eyesRefused() == 0);
+  // A template whose ring puts the eye under the table: refused, the eye stays.
+  testutil::Scratch dir;
+  LiveOptions o = small();
+  o.templateFile = dir.write("under.toml", "size_mm = [297, 210]\n[gallery]\n"
+                                           "centre = [150, 100]\nmetres_per_mm = 0.05\n"
+                                           "[[gallery.ring]]\ninner_m = 1\nouter_m = 4\n"
+                                           "eye_height_m = 0.2\n");
+  Live low(o);
+  const glm::dvec3 eye = low.state().eye;
+  const glm::dmat4 clip = low.frame().site.clipFromWorld;
+  low.pen({0.0, {150.0 + 2.0 / 0.05, 100.0}, true});
+  REQUIRE(low.eyesRefused() == 1);
+  REQUIRE(low.state().eye == eye);
+  REQUIRE(low.frame().site.clipFromWorld == clip);
+}
+
+TEST_CASE("scripts: JSON lines of pen samples; every bad line names the file, line and field",
+          "[installation]") {
+  const std::vector<scene::PenSample> s =
+      parseScript("{\"t\": 0, \"x_mm\": 1.5, \"y_mm\": 2, \"down\": true}\n\n"
+                  "  \n{\"t\": 0.25, \"x_mm\": -3, \"y_mm\": 400, \"down\": false}\n",
+                  "s.jsonl");
+  REQUIRE(s.size() == 2);
+  REQUIRE(s[0].mm == glm::dvec2(1.5, 2));
+  REQUIRE(s[0].down);
+  REQUIRE(s[1].t == 0.25);
+  REQUIRE_FALSE(s[1].down);
+  const std::string ok = "{\"t\": 1, \"x_mm\": 1, \"y_mm\": 2, \"down\": true}\n";
+  struct Case {
+    std::string text, field;
+    int line;
+  };
+  const Case cases[] = {
+      {ok + "{\"t\": 1, \"x_mm\": 1, \"y_mm\": 2, \"down\": true\n", "", 2},
+      {ok + "[1, 2]\n", "", 2},
+      {ok + "{\"t\": 2, \"x_mm\": 1, \"y_mm\": 2, \"down\": true, \"p\": 3}\n", "p", 2},
+      {"{\"x_mm\": 1, \"y_mm\": 2, \"down\": true}\n", "t", 1},
+      {"{\"t\": -1, \"x_mm\": 1, \"y_mm\": 2, \"down\": true}\n", "t", 1},
+      {"{\"t\": 1, \"x_mm\": \"a\", \"y_mm\": 2, \"down\": true}\n", "x_mm", 1},
+      {"{\"t\": 1, \"x_mm\": 1, \"y_mm\": 1e9, \"down\": true}\n", "y_mm", 1},
+      {"{\"t\": 1, \"x_mm\": 1, \"y_mm\": 2, \"down\": 1}\n", "down", 1},
+      {"{\"t\": 1, \"x_mm\": 1, \"y_mm\": 2}\n", "down", 1},
+      {ok + ok + "{\"t\": 0.5, \"x_mm\": 1, \"y_mm\": 2, \"down\": true}\n", "t", 3},
+  };
+  for (const Case& c : cases) {
+    INFO(c.text);
+    try {
+      parseScript(c.text, "bad.jsonl");
+      FAIL("accepted");
+    } catch (const projection::InputError& e) {
+      REQUIRE(e.file() == "bad.jsonl");
+      REQUIRE(e.line() == c.line);
+      REQUIRE(e.field() == c.field);
+      REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
+    }
+  }
+}

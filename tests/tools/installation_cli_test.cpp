@@ -1,0 +1,122 @@
+// rtb installation as a user runs it, under SDL's offscreen driver: a scripted session
+// through every kind of icon, the state, the last frame and the template written at the end,
+// and bad input refused before any window opens.
+#include <filesystem>
+
+#include <OpenImageIO/imageio.h>
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <scene/interaction.h>
+
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+using testutil::rtb;
+using testutil::Scratch;
+using testutil::slurp;
+
+namespace {
+
+const std::string kOffscreen = "SDL_VIDEODRIVER=offscreen";
+
+std::string sample(double t, glm::dvec2 mm, bool down) {
+  return fmt::format("{{\"t\": {}, \"x_mm\": {}, \"y_mm\": {}, \"down\": {}}}\n", t, mm.x, mm.y,
+                     down ? "true" : "false");
+}
+
+} // namespace
+
+TEST_CASE("rtb installation runs a scripted session through every icon and dumps its state",
+          "[tools][installation]") {
+  Scratch s;
+  const scene::DigitiserTemplate tpl = scene::defaultTemplate();
+  const scene::TemplateIcon &skin = *tpl.find("skin"), &lateral = *tpl.find("lateral"),
+                            &dial = *tpl.find("turntable"), &g = *tpl.find("gallery"),
+                            &chest = *tpl.find("chest");
+  std::string script;
+  double t = 0.05;
+  auto stroke = [&](std::vector<glm::dvec2> pts) {
+    for (const glm::dvec2& p : pts)
+      script += sample(t += 0.03, p, true);
+    script += sample(t += 0.03, pts.back(), false);
+  };
+  stroke({skin.start + glm::dvec2(5, 0), skin.start + 0.3 * (skin.end - skin.start)});
+  stroke({lateral.start, lateral.start + 0.6 * (lateral.end - lateral.start) + glm::dvec2(0, 3)});
+  stroke({dial.centre + glm::dvec2(0, 25), dial.centre + glm::dvec2(-20, 0)}); // +90 degrees
+  stroke({g.centre + glm::dvec2(0, -2.0 / g.metresPerMm)});                    // ring 2, south
+  stroke({chest.centre});
+  const std::string file = s.write("session.jsonl", script);
+  const fs::path out = s.dir / "dump";
+  const testutil::Run r =
+      rtb("installation --size 320x240 --script \"" + file + "\" --dump \"" + out.string() + "\"",
+          kOffscreen);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  REQUIRE(r.out.find("frames, median") != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "state.json"));
+  INFO(j.dump());
+  REQUIRE(j.at("peel").at("skin").get<double>() == Approx(0.3));
+  REQUIRE(j.at("peel").at("linen").get<double>() == 0.5); // the scene's, untouched
+  REQUIRE(j.at("lateral").get<double>() == Approx(0.6));
+  REQUIRE(j.at("turntable_deg").get<double>() == Approx(90.0));
+  REQUIRE(j.at("eye").at(0).get<double>() == Approx(0.0).margin(1e-9));
+  REQUIRE(j.at("eye").at(1).get<double>() == Approx(-2.0));
+  REQUIRE(j.at("eye").at(2).get<double>() == 2.8);
+  REQUIRE(j.at("popup").at("object") == "chest");
+  REQUIRE(j.at("popup").at("t").get<double>() == 1.0); // the run waits for the animation
+  REQUIRE(j.at("frames").get<int>() > 5);
+  REQUIRE(j.at("ms_median").get<double>() > 0.0);
+  REQUIRE(j.at("particles").get<int>() >= 0);
+  for (const char* png : {"frame.png", "template.png"}) {
+    auto in = OIIO::ImageInput::open((out / png).string());
+    REQUIRE(in);
+    if (std::string(png) == "frame.png") {
+      REQUIRE(in->spec().width == 320);
+      REQUIRE(in->spec().height == 240);
+    } else {
+      REQUIRE(in->spec().width == 891); // 3 px a millimetre
+      REQUIRE(in->spec().height == 630);
+    }
+  }
+  // --frames ends a run without a script; --help lists the keys.
+  const testutil::Run f = rtb("installation --size 64x48 --frames 3 --no-overlay", kOffscreen);
+  INFO(f.err);
+  REQUIRE(f.exitCode == 0);
+  REQUIRE(f.out.find("3 frames") != std::string::npos);
+  const testutil::Run h = rtb("installation --help");
+  REQUIRE(h.exitCode == 0);
+  for (const char* key : {"Esc, q", "reset", "overlay", "screenshot", "fullscreen"})
+    REQUIRE(h.out.find(key) != std::string::npos);
+}
+
+TEST_CASE("rtb installation refuses bad input with one line before a window opens, writing "
+          "nothing",
+          "[tools][installation]") {
+  Scratch s;
+  const std::string bad = s.write("bad.jsonl", "{\"t\": 0, \"x_mm\": 1, \"y_mm\": 2, "
+                                               "\"down\": true}\n{\"t\": 1, \"x_mm\": 1}\n");
+  const std::string tpl = s.write("bad.toml", "size_mm = [297, 210]\n");
+  const std::string dump = " --dump \"" + (s.dir / "dump").string() + "\"";
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"installation --script \"" + bad + "\"" + dump, "bad.jsonl:2: y_mm: missing"},
+      {"installation --template \"" + tpl + "\"" + dump, "bad.toml: the template has no icon"},
+      {"installation --script \"" + (s.dir / "none.jsonl").string() + "\"" + dump,
+       "none.jsonl: cannot open script"},
+      {"installation --display 7 --frames 1" + dump, "--display: 7: there"},
+      {"installation --size 0x10 --frames 1" + dump, "--size \"0x10\": expected WIDTHxHEIGHT"},
+      {"installation --frames 1 --dump /proc/version/x", "/proc/version"},
+  };
+  for (const Case& c : cases) {
+    const testutil::Run r = rtb(c.args, kOffscreen);
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find(c.says) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  REQUIRE_FALSE(fs::exists(s.dir / "dump"));
+}
