@@ -3,10 +3,11 @@
 # projection, scene).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Cairo REQUIRED IMPORTED_TARGET GLOBAL cairo)
+pkg_check_modules(Fontconfig REQUIRED IMPORTED_TARGET fontconfig)
 add_library(figures
   src/canvas.cpp
   src/template_sheet.cpp)
 target_include_directories(figures PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(figures
   PUBLIC projection scene glm::glm
-  PRIVATE $<BUILD_INTERFACE:rtb_options> fmt::fmt PkgConfig::Cairo)
+  PRIVATE $<BUILD_INTERFACE:rtb_options> fmt::fmt PkgConfig::Cairo PkgConfig::Fontconfig)

@@ -76,4 +76,5 @@ add_test(NAME "package: a project of its own builds against the installed rtb pa
 add_test(NAME "installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installation/x11_pointer_test.sh $<TARGET_FILE:rtb>)
 set_tests_properties("installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
-                     PROPERTIES ENVIRONMENT "RTB_CACHE_DIR=${RTB_TEST_CACHE_DIR}")
+                     PROPERTIES ENVIRONMENT
+                     "RTB_CACHE_DIR=${RTB_TEST_CACHE_DIR};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/installation/lsan.supp:print_suppressions=0")

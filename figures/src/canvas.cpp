@@ -9,6 +9,7 @@
 #include <cairo.h>
 #include <figures/canvas.h>
 #include <fmt/format.h>
+#include <fontconfig/fontconfig.h>
 
 namespace figures {
 namespace {
@@ -21,6 +22,11 @@ void check(cairo_status_t status, const std::string& what) {
 }
 
 } // namespace
+
+void releaseStaticData() {
+  cairo_debug_reset_static_data(); // cairo's font faces and maps, holding fontconfig's patterns
+  FcFini();
+}
 
 std::optional<Format> formatOf(std::string_view path) {
   const size_t dot = path.rfind('.');

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 #include <SDL.h>
@@ -9,6 +10,7 @@
 #include <figures/template_sheet.h>
 #include <fmt/format.h>
 #include <installation/app.h>
+#include <unistd.h>
 
 #include <projection/errors.h>
 #include <raster/resolve.h>
@@ -36,6 +38,9 @@ double median(std::vector<double> v) {
 
 struct Sdl {
   Sdl() {
+    // The window surfaces in memory, no renderer behind them: SDL would otherwise give the
+    // first window a GL context by re-creating it, and our rasteriser draws every pixel anyway.
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
     if (SDL_Init(SDL_INIT_VIDEO) != 0)
       sdlFail("cannot start the video subsystem");
   }
@@ -83,6 +88,26 @@ SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, in
   return r;
 }
 
+// Shows parts of a top-down RGBA8 image already shown 1:1 at `at` in the window: only those
+// rectangles (image coordinates) are copied and updated.
+void presentParts(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, int h,
+                  const SDL_Rect& at, std::vector<SDL_Rect> parts) {
+  SDL_Surface* dst = SDL_GetWindowSurface(win);
+  if (!dst)
+    sdlFail("no window surface");
+  SDL_Surface* src = SDL_CreateRGBSurfaceWithFormatFrom(const_cast<uint32_t*>(pixels.data()), w, h,
+                                                        32, w * 4, SDL_PIXELFORMAT_RGBA32);
+  if (!src)
+    sdlFail("cannot wrap the image");
+  for (SDL_Rect& r : parts) {
+    SDL_Rect to{at.x + r.x, at.y + r.y, r.w, r.h};
+    SDL_BlitSurface(src, &r, dst, &to);
+    r = to;
+  }
+  SDL_FreeSurface(src);
+  SDL_UpdateWindowSurfaceRects(win, parts.data(), static_cast<int>(parts.size()));
+}
+
 // The framebuffer's colour, rows top-down, packed RGBA8.
 void topDown(const raster::Framebuffer& fb, std::vector<uint8_t>& bottomUp,
              std::vector<uint32_t>& out) {
@@ -127,16 +152,26 @@ void overlay(std::vector<uint32_t>& image, int w, int h, const std::vector<std::
   cairo_surface_destroy(s);
 }
 
-// A cross at the pen's place on the template picture: red while down.
+// A cross at the pen's place on the template picture: red while down. kMark pixels each side.
+constexpr int kMark = 8;
 void penMark(std::vector<uint32_t>& image, int w, int h, int x, int y, bool down) {
   const uint32_t c = down ? 0xFF2020E0u : 0xFF808080u; // RGBA8 packed: red or grey
-  for (int k = -8; k <= 8; ++k)
+  for (int k = -kMark; k <= kMark; ++k)
     for (int t = -1; t <= 1; ++t) {
       if (x + k >= 0 && x + k < w && y + t >= 0 && y + t < h)
         image[size_t(y + t) * w + x + k] = c;
       if (x + t >= 0 && x + t < w && y + k >= 0 && y + k < h)
         image[size_t(y + k) * w + x + t] = c;
     }
+}
+
+// Resident memory in kB (0 where /proc is not there).
+uint64_t residentKb() {
+  std::ifstream f("/proc/self/statm");
+  uint64_t size = 0, resident = 0;
+  if (!(f >> size >> resident))
+    return 0;
+  return resident * static_cast<uint64_t>(sysconf(_SC_PAGESIZE)) / 1024;
 }
 
 std::vector<uint8_t> bottomUpBytes(const std::vector<uint32_t>& topDownImage, int w, int h) {
@@ -152,7 +187,7 @@ std::string keyHelp() {
   return "Esc, q  quit\n"
          "r       reset (the scene's pose, the site's eye)\n"
          "o       overlay on or off\n"
-         "s       screenshot of the projector image (PNG)\n"
+         "s       screenshot of the projector window (PNG)\n"
          "f       projector window fullscreen or windowed\n"
          "h       these keys on the projector image\n";
 }
@@ -194,7 +229,8 @@ AppResult runApp(const AppOptions& o) {
   AppResult result;
   bool quit = false, showOverlay = o.overlay, showKeys = false;
   bool mouseDown = false;
-  glm::dvec2 penMm(-1.0);
+  glm::dvec2 penMm(-1.0), shownPen(-1.0);
+  bool tplDirty = true, shownDown = false;
   size_t next = 0;
   const double scriptEnd = o.script.empty() ? 0.0 : o.script.back().t + scene::kPopupSeconds + 0.3;
   std::vector<double> intervals, draws;
@@ -220,6 +256,8 @@ AppResult runApp(const AppOptions& o) {
           quit = true;
         if (e.window.event == SDL_WINDOWEVENT_SIZE_CHANGED && e.window.windowID == tplWindow.id())
           redrawSheet();
+        if (e.window.windowID == tplWindow.id())
+          tplDirty = true; // exposed, resized, ...
         break;
       case SDL_KEYDOWN:
         switch (e.key.keysym.sym) {
@@ -244,7 +282,7 @@ AppResult runApp(const AppOptions& o) {
         case SDLK_s: {
           const std::string path = fmt::format("{}/installation-{:04d}.png", o.screenshots, ++shot);
           try {
-            scene::writeRgba8(path, W, H, bottomUp);
+            scene::writeRgba8(path, W, H, bottomUpBytes(frame, W, H)); // as shown
             result.screenshots.push_back(path);
           } catch (const std::exception& err) {
             fmt::print(stderr, "rtb installation: screenshot: {}\n", err.what());
@@ -313,31 +351,74 @@ AppResult runApp(const AppOptions& o) {
       overlay(frame, W, H, lines);
     }
     present(projector.w, frame, W, H);
-    tplPicture = sheet.rgba;
-    int tw = 0, th = 0;
-    SDL_GetWindowSize(tplWindow.w, &tw, &th);
-    sheetRect = letterbox(tw, th, sheet.width, sheet.height);
-    if (penMm.x >= 0)
-      penMark(tplPicture, sheet.width, sheet.height, int(penMm.x / sheetMm.x * sheet.width),
-              int((1.0 - penMm.y / sheetMm.y) * sheet.height), mouseDown);
-    present(tplWindow.w, tplPicture, sheet.width, sheet.height);
+    // The template window only when the pen or the window changed (it is a still picture):
+    // the whole of it after a window event, else the pen mark's old and new places alone.
+    if (tplDirty || penMm != shownPen || mouseDown != shownDown) {
+      auto markAt = [&](glm::dvec2 mm) {
+        return glm::ivec2(int(mm.x / sheetMm.x * sheet.width),
+                          int((1.0 - mm.y / sheetMm.y) * sheet.height));
+      };
+      auto markRect = [&](glm::dvec2 mm) {
+        const glm::ivec2 c = markAt(mm);
+        SDL_Rect r{c.x - kMark - 1, c.y - kMark - 1, 2 * kMark + 3, 2 * kMark + 3};
+        SDL_Rect whole{0, 0, sheet.width, sheet.height}, clipped;
+        return SDL_IntersectRect(&r, &whole, &clipped) ? clipped : SDL_Rect{0, 0, 0, 0};
+      };
+      const bool oneToOne = sheetRect.w == sheet.width && sheetRect.h == sheet.height;
+      if (tplDirty || !oneToOne || tplPicture.size() != sheet.rgba.size()) {
+        tplPicture = sheet.rgba;
+        if (penMm.x >= 0)
+          penMark(tplPicture, sheet.width, sheet.height, markAt(penMm).x, markAt(penMm).y,
+                  mouseDown);
+        sheetRect = present(tplWindow.w, tplPicture, sheet.width, sheet.height);
+      } else {
+        std::vector<SDL_Rect> parts;
+        if (shownPen.x >= 0) { // the sheet again where the mark was
+          const SDL_Rect old = markRect(shownPen);
+          for (int y = old.y; y < old.y + old.h; ++y)
+            std::memcpy(&tplPicture[size_t(y) * sheet.width + old.x],
+                        &sheet.rgba[size_t(y) * sheet.width + old.x], size_t(old.w) * 4);
+          parts.push_back(old);
+        }
+        if (penMm.x >= 0) {
+          penMark(tplPicture, sheet.width, sheet.height, markAt(penMm).x, markAt(penMm).y,
+                  mouseDown);
+          parts.push_back(markRect(penMm));
+        }
+        std::erase_if(parts, [](const SDL_Rect& r) { return r.w <= 0 || r.h <= 0; });
+        if (!parts.empty())
+          presentParts(tplWindow.w, tplPicture, sheet.width, sheet.height, sheetRect, parts);
+      }
+      tplDirty = false;
+      shownPen = penMm;
+      shownDown = mouseDown;
+    }
 
     const double end = secondsSince(start);
     if (result.counts.frames > 0)
       intervals.push_back((end - lastFrame) * 1e3);
     lastFrame = end;
-    ++result.counts.frames;
+    if (++result.counts.frames == kWarmUpFrames)
+      result.counts.rssKbWarm = residentKb();
     if ((o.frames > 0 && result.counts.frames >= o.frames) || (o.seconds > 0 && end >= o.seconds) ||
         (o.scripted && o.frames == 0 && o.seconds == 0 && next == o.script.size() &&
          end >= scriptEnd))
       quit = true;
   }
   result.counts.msMedian = median(intervals);
+  result.counts.rssKbEnd = residentKb();
+  if (intervals.size() > kWarmUpFrames) {
+    std::vector<double> warm(intervals.begin() + kWarmUpFrames, intervals.end());
+    std::sort(warm.begin(), warm.end());
+    result.counts.msMax = warm.back();
+    result.counts.msP99 = warm[std::min(warm.size() - 1, warm.size() * 99 / 100)];
+  }
   result.counts.drawMsMedian = median(draws);
   result.stateJson = stateJson(live, result.counts);
   result.width = W;
   result.height = H;
   result.frameRgba = bottomUp; // the last frame, without the overlay
+  result.shownRgba = bottomUpBytes(frame, W, H);
   result.templateWidth = sheet.width;
   result.templateHeight = sheet.height;
   result.templateRgba = bottomUpBytes(tplPicture, sheet.width, sheet.height);

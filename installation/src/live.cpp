@@ -151,6 +151,10 @@ std::string stateJson(const Live& live, const RunCounts& counts) {
   j["frames"] = counts.frames;
   j["ms_median"] = counts.msMedian;
   j["draw_ms_median"] = counts.drawMsMedian;
+  j["ms_p99"] = counts.msP99;
+  j["ms_max"] = counts.msMax;
+  j["rss_kb_warm"] = counts.rssKbWarm;
+  j["rss_kb_end"] = counts.rssKbEnd;
   j["eyes_refused"] = live.eyesRefused();
   if (live.lod())
     j["linen_triangles"] = scene::outerLayerTriangles(live.frame());

@@ -17,13 +17,6 @@ using projection::TomlFields;
 
 constexpr double kPi = std::numbers::pi;
 
-std::string objectNames() {
-  std::string s;
-  for (const PhantomObjectInfo& o : phantomObjects())
-    s.append(s.empty() ? "" : ", ").append(o.name);
-  return s;
-}
-
 const toml::node& nodeOf(const TomlFields& f, std::string_view key) {
   const toml::node* n = f.find(key, false);
   return n != nullptr ? *n : static_cast<const toml::node&>(f.raw());
@@ -50,9 +43,9 @@ PhantomObject objectOf(const TomlFields& f) {
     f.find("object", true);
   const std::optional<PhantomObject> o = parsePhantomObject(*name);
   if (!o)
-    f.fail(
-        nodeOf(f, "object"), f.field("object"),
-        fmt::format("unknown phantom object \"{}\" (expected one of: {})", *name, objectNames()));
+    f.fail(nodeOf(f, "object"), f.field("object"),
+           fmt::format("unknown phantom object \"{}\" (expected one of: {})", *name,
+                       phantomObjectNames()));
   return *o;
 }
 

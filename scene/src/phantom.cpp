@@ -217,6 +217,13 @@ std::optional<PhantomObject> parsePhantomObject(std::string_view name) {
   return std::nullopt;
 }
 
+std::string phantomObjectNames() {
+  std::string s;
+  for (const PhantomObjectInfo& o : phantomObjects())
+    s.append(s.empty() ? "" : ", ").append(o.name);
+  return s;
+}
+
 uint64_t Phantom::triangles() const {
   uint64_t n = 0;
   for (const Mesh& m : meshes)

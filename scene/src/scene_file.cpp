@@ -15,13 +15,6 @@ using projection::TomlFields;
 
 constexpr std::string_view kMaterials[] = {"bone", "ribs", "dried_skin", "linen", "liver", "heart"};
 
-std::string objectNames() {
-  std::string s;
-  for (const PhantomObjectInfo& o : phantomObjects())
-    s.append(s.empty() ? "" : ", ").append(o.name);
-  return s;
-}
-
 } // namespace
 
 std::optional<Material> materialNamed(std::string_view name) {
@@ -99,9 +92,9 @@ Scene parseScene(std::string_view text, const std::string& file) {
     const std::string name = popup.optionalString("object").value_or("");
     s.popup = parsePhantomObject(name);
     if (!s.popup)
-      popup.fail(
-          pt->get("object") ? *pt->get("object") : *pt, "popup.object",
-          fmt::format("unknown phantom object \"{}\" (expected one of: {})", name, objectNames()));
+      popup.fail(pt->get("object") ? *pt->get("object") : *pt, "popup.object",
+                 fmt::format("unknown phantom object \"{}\" (expected one of: {})", name,
+                             phantomObjectNames()));
     s.popupT = popup.numberIn("t", 0.0, 1.0, 0.0);
   }
   const toml::node* meshes = top.find("mesh", true);
@@ -125,7 +118,7 @@ Scene parseScene(std::string_view text, const std::string& file) {
       if (!sm.phantom)
         m.fail(*t.get("phantom"), m.field("phantom"),
                fmt::format("unknown phantom object \"{}\" (expected one of: {})", *phantom,
-                           objectNames()));
+                           phantomObjectNames()));
     } else {
       sm.file = *meshFile;
       if (sm.file.empty())

@@ -14,7 +14,7 @@ rtb=$1 work=$2
 pid=$!
 # The template window: 3 px a millimetre, 891 x 630, origin top-left (no window manager moves
 # or resizes it); sheet millimetres (origin bottom-left, y up) to window pixels.
-wid=$(timeout 60 xdotool search --sync --name "rtb installation: template" | head -n 1)
+wid=$(timeout 60 xdotool search --sync --onlyvisible --name "rtb installation: template" | head -n 1)
 px() { /usr/bin/python3 -c "print(round($1 * 3), round((210 - $2) * 3))"; }
 move() { read -r x y < <(px "$1" "$2"); xdotool mousemove --sync --window "$wid" "$x" "$y"; }
 sleep 1

@@ -2,6 +2,7 @@
 // through every kind of icon, the state, the last frame and the template written at the end,
 // and bad input refused before any window opens.
 #include <filesystem>
+#include <random>
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <scene/interaction.h>
+#include <scene/scene_file.h>
 
 #include "test_util.h"
 
@@ -119,4 +121,63 @@ TEST_CASE("rtb installation refuses bad input with one line before a window open
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
   REQUIRE_FALSE(fs::exists(s.dir / "dump"));
+}
+
+TEST_CASE("soak: 10,000 frames of random strokes through every icon, resident memory flat",
+          "[tools][installation][soak]") {
+  // Under the sanitizers (ten times slower, and ASan's quarantine keeps freed memory
+  // resident by design) a fifth of the frames, checked for reports only.
+#ifdef RTB_SANITIZED
+  constexpr int kFrames = 2000;
+  constexpr bool kMemory = false;
+#else
+  constexpr int kFrames = 10000;
+  constexpr bool kMemory = true;
+#endif
+  Scratch s;
+  scene::Scene sc = scene::defaultScene();
+  sc.phantomTriangles = 8192; // the phantom the suite's other tests use: frames of a few ms
+  const std::string sceneFile = s.write("soak.toml", scene::writeScene(sc));
+  const scene::DigitiserTemplate tpl = scene::defaultTemplate();
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::string script;
+  double t = 0.0;
+  for (int k = 0; k < 4000; ++k) { // far more than the run lasts: strokes all the way
+    const scene::TemplateIcon& icon = tpl.icons[rng() % tpl.icons.size()];
+    const int n = 1 + int(rng() % 12);
+    for (int i = 0; i <= n; ++i) {
+      glm::dvec2 p;
+      if (rng() % 10 == 0) // anywhere, on the sheet or off it
+        p = glm::dvec2(unit(rng) * 340 - 20, unit(rng) * 250 - 20);
+      else if (icon.kind == scene::IconKind::Peel || icon.kind == scene::IconKind::Lateral)
+        p = icon.start + unit(rng) * (icon.end - icon.start) +
+            glm::dvec2(unit(rng) - 0.5, unit(rng) - 0.5) * icon.captureMm;
+      else
+        p = icon.centre + glm::dvec2(unit(rng) - 0.5, unit(rng) - 0.5) * 2.0 * icon.radiusMm;
+      script += sample(t += 0.004 + 0.02 * unit(rng), p, i < n);
+    }
+  }
+  const std::string file = s.write("soak.jsonl", script);
+  const fs::path out = s.dir / "dump";
+  const testutil::Run r =
+      rtb(fmt::format("installation --scene \"{}\" --size 128x96 --script \"{}\" --frames {} "
+                      "--dump \"{}\"",
+                      sceneFile, file, kFrames, out.string()),
+          kOffscreen);
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "state.json"));
+  INFO(j.dump());
+  REQUIRE(j.at("frames").get<int>() == kFrames);
+  const double warm = j.at("rss_kb_warm").get<double>(), end = j.at("rss_kb_end").get<double>();
+  REQUIRE(warm > 0);
+  if (kMemory)
+    REQUIRE(end <= 1.05 * warm);
+  // Frame times are the machine's (measured, not asserted: docs/installation.md).
+  WARN(fmt::format("soak: {} frames, median {:.2f} ms, 99th percentile {:.2f} ms, max {:.2f} ms "
+                   "({:.1f} x the median); resident {:.0f} kB after warm-up, {:.0f} kB at the end",
+                   kFrames, j.at("ms_median").get<double>(), j.at("ms_p99").get<double>(),
+                   j.at("ms_max").get<double>(),
+                   j.at("ms_max").get<double>() / j.at("ms_median").get<double>(), warm, end));
 }

@@ -29,6 +29,7 @@ std::string runInstallation(InstallationRequest r) {
         throw projection::InputError(r.dump, 0, "--dump", "cannot write state.json");
     }
     scene::writeRgba8(out.temp("frame.png"), res.width, res.height, res.frameRgba);
+    scene::writeRgba8(out.temp("projector.png"), res.width, res.height, res.shownRgba);
     scene::writeRgba8(out.temp("template.png"), res.templateWidth, res.templateHeight,
                       res.templateRgba);
     out.commit();

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include <CLI/CLI.hpp>
+#include <figures/canvas.h>
 #include <fmt/format.h>
 #include <rtb/bench.h>
 #include <rtb/crosscheck.h>
@@ -475,7 +476,8 @@ Command addInstallation(CLI::App& app) {
   cmd->add_option("--seconds", a.seconds, "Stop after this many seconds")
       ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--dump", st->request.dump,
-                  "At the end write state.json, frame.png and template.png into this directory");
+                  "At the end write state.json, frame.png (the rasteriser's), projector.png and "
+                  "template.png (the windows as shown) into this directory");
   cmd->add_flag("--fullscreen", a.fullscreen, "The projector window fullscreen");
   cmd->add_option("--display", a.display, "The projector's display (default 0)");
   cmd->add_flag("--no-overlay", st->noOverlay, "Start without the frame-time overlay");
@@ -536,8 +538,12 @@ int main(int argc, char** argv) {
     report("rtb: ", std::string(e.what()) + " (see rtb --help)");
     return kExitBadInput;
   }
+  int code = 0;
   for (const Command& c : commands)
-    if (c.app->parsed())
-      return runReporting(c);
-  return 0;
+    if (c.app->parsed()) {
+      code = runReporting(c);
+      break;
+    }
+  figures::releaseStaticData(); // the font caches, so that leak checkers see nothing left
+  return code;
 }

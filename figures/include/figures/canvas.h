@@ -23,6 +23,10 @@ struct Rgb {
   double r = 0, g = 0, b = 0;
 };
 
+// Releases what cairo and fontconfig keep for the process's life (font caches): for leak
+// checkers, at exit, when no cairo object is alive any more (rtb calls it last).
+void releaseStaticData();
+
 class Canvas {
 public:
   // A page of size_mm written to `path` (PNG at `dpi`). Throws std::runtime_error when

@@ -32,6 +32,7 @@ struct AppResult {
   std::string stateJson;
   int width = 0, height = 0;
   std::vector<uint8_t> frameRgba; // the last projector frame, rows bottom-up
+  std::vector<uint8_t> shownRgba; // ... as the window showed it (the overlay on it)
   int templateWidth = 0, templateHeight = 0;
   std::vector<uint8_t> templateRgba; // the template window's last picture, rows bottom-up
   std::vector<std::string> screenshots;

@@ -83,8 +83,12 @@ private:
 // The state as state.json gives it (docs/installation.md), with the run's counts.
 struct RunCounts {
   uint64_t frames = 0;
-  double msMedian = 0, drawMsMedian = 0;
+  double msMedian = 0, drawMsMedian = 0; // frame to frame, and our rasteriser's draw
+  double msMax = 0, msP99 = 0;           // frame to frame, after the first kWarmUpFrames
+  // Resident memory (kB, /proc/self/statm) after the warm-up frames and at the end.
+  uint64_t rssKbWarm = 0, rssKbEnd = 0;
 };
+inline constexpr uint64_t kWarmUpFrames = 100;
 std::string stateJson(const Live& live, const RunCounts& counts);
 
 } // namespace installation

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -62,6 +63,8 @@ struct PhantomObjectInfo {
 
 const std::array<PhantomObjectInfo, kPhantomObjects>& phantomObjects();
 std::optional<PhantomObject> parsePhantomObject(std::string_view name);
+// The objects' names, comma separated, in Table 1's order (for error messages).
+std::string phantomObjectNames();
 
 struct Phantom {
   uint64_t budget = 0;                      // the totalTriangles it was built for
