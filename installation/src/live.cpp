@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include <installation/live.h>
@@ -55,7 +56,8 @@ void Live::setEye(const glm::dvec3& eye) {
   }
 }
 
-void Live::burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody) {
+void Live::burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody,
+                 double moved) {
   const scene::Phantom* ph = frame_.instance ? frame_.instance->phantom.get() : nullptr;
   if (!ph)
     return;
@@ -66,10 +68,13 @@ void Live::burst(scene::PhantomObject object, const glm::dvec4& plane, const glm
     for (glm::dvec3& p : s)
       p = glm::dvec3(worldFromBody * glm::dvec4(p, 1.0));
   const glm::dvec3 away = glm::normalize(glm::dvec3(worldFromBody * glm::dvec4(awayBody, 0.0)));
-  particles_.burst(cut, away, frame_.site.viewing.n);
+  const int count = std::max(
+      3, static_cast<int>(std::lround(std::min(1.0, moved) * options_.particles.perBurst)));
+  particles_.burst(cut, away, frame_.site.viewing.n, count);
 }
 
 scene::PenEffect Live::pen(const scene::PenSample& sample) {
+  const scene::PhantomPose before = state_.pose;
   const scene::PenEffect e = scene::applyPen(sheet_, state_, sample);
   if (e.changed == 0)
     return e;
@@ -80,15 +85,17 @@ scene::PenEffect Live::pen(const scene::PenSample& sample) {
     // only it).
     if ((e.changed & scene::PenEffect::Peel) && e.peeled) {
       scene::PhantomPose only;
-      only.peel[static_cast<size_t>(*e.peeled)] = state_.pose.peel[static_cast<size_t>(*e.peeled)];
+      const size_t k = static_cast<size_t>(*e.peeled);
+      only.peel[k] = state_.pose.peel[k];
       for (const glm::dvec4& plane : scene::peelPlanes(*ph, *e.peeled, only))
-        burst(*e.peeled, plane, {0, -1, 0}); // peeled from the feet end
+        burst(*e.peeled, plane, {0, -1, 0}, std::abs(only.peel[k] - before.peel[k])); // feet end
     }
     if (e.changed & scene::PenEffect::Lateral) {
       scene::PhantomPose only;
       only.lateral = state_.pose.lateral;
       for (const glm::dvec4& plane : scene::peelPlanes(*ph, scene::PhantomObject::Linen, only))
-        burst(scene::PhantomObject::Linen, plane, {-1, 0, 0}); // peeled from the -x side
+        burst(scene::PhantomObject::Linen, plane, {-1, 0, 0},
+              std::abs(state_.pose.lateral - before.lateral)); // peeled from the -x side
     }
   }
   scene::applyPose(frame_, scene_, state_.pose);

@@ -48,15 +48,17 @@ ParticleSystem::ParticleSystem(ParticleParams params, uint64_t seed)
     : params_(params), rng_(seed) {}
 
 void ParticleSystem::burst(const std::vector<CutSegment>& segments, const glm::dvec3& away,
-                           const glm::dvec3& up) {
+                           const glm::dvec3& up, int count) {
+  if (count < 0)
+    count = params_.perBurst;
   std::vector<double> cumulative;
   double total = 0;
   for (const CutSegment& s : segments)
     cumulative.push_back(total += glm::length(s[1] - s[0]));
-  if (!(total > 0) || params_.perBurst <= 0)
+  if (!(total > 0) || count <= 0)
     return;
   const size_t palette = static_cast<size_t>(uniform(rng_) * std::size(kHot)) % std::size(kHot);
-  for (int i = 0; i < params_.perBurst; ++i) {
+  for (int i = 0; i < count; ++i) {
     const double at = uniform(rng_) * total;
     const size_t k = static_cast<size_t>(
         std::lower_bound(cumulative.begin(), cumulative.end(), at) - cumulative.begin());

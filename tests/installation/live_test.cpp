@@ -41,7 +41,7 @@ TEST_CASE("a peel stroke moves the linen's plane in the frame and bursts particl
   const scene::PenEffect e = live.pen({0.0, at, true});
   REQUIRE(e.changed == scene::PenEffect::Peel);
   REQUIRE(live.state().pose.peel[size_t(scene::PhantomObject::Linen)] == Approx(0.2));
-  REQUIRE(live.particles().size() == 80);
+  REQUIRE(live.particles().size() == 180); // 600 for the whole extent: 0.5 -> 0.2 is 0.3 of it
   // The frame's linen has the plane a scene with that peel gives it.
   scene::Scene posed = scene::defaultScene();
   posed.meshes.back().peel = live.state().pose.peel[size_t(scene::PhantomObject::Linen)];

@@ -28,7 +28,9 @@ struct LiveOptions {
   double targetFps = 0;      // > 0: the linen's level chosen for it at start-up
   raster::RasterOptions raster;
   uint64_t seed = 1; // of the particles
-  scene::ParticleParams particles = {.perBurst = 80};
+  // A burst's particles: perBurst for a plane moved across its object's whole extent, in
+  // proportion for less (at least 3).
+  scene::ParticleParams particles = {.perBurst = 600};
 };
 
 class Live {
@@ -61,7 +63,8 @@ public:
   const raster::Framebuffer& render(raster::FrameStats* stats = nullptr);
 
 private:
-  void burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody);
+  void burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody,
+             double moved);
   void setEye(const glm::dvec3& eye);
 
   LiveOptions options_;

@@ -43,10 +43,11 @@ class ParticleSystem {
 public:
   explicit ParticleSystem(ParticleParams params = {}, uint64_t seed = 1);
 
-  // perBurst particles at points along the segments (world frame), spread in proportion to
-  // their lengths, launched along `away` (unit: the side the plane took away, where nothing
-  // hides them) and `up`, with random spread. Nothing when the segments have no length.
-  void burst(const std::vector<CutSegment>& segments, const glm::dvec3& away, const glm::dvec3& up);
+  // `count` particles (-1: perBurst) at points along the segments (world frame), spread in
+  // proportion to their lengths, launched along `away` (unit: the side the plane took away, where
+  // nothing hides them) and `up`, with random spread. Nothing when the segments have no length.
+  void burst(const std::vector<CutSegment>& segments, const glm::dvec3& away, const glm::dvec3& up,
+             int count = -1);
   // Moves every particle on by dt seconds (gravity along -up), ages it, removes the dead.
   void step(double dt, const glm::dvec3& up);
   void clear() { particles_.clear(); }
