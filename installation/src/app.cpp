@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include <SDL.h>
 #include <cairo.h>
@@ -68,8 +69,9 @@ SDL_Rect letterbox(int W, int H, int w, int h) {
   return {(W - rw) / 2, (H - rh) / 2, rw, rh};
 }
 
-// Shows a top-down RGBA8 image in the window, letterboxed; returns where it went.
-SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, int h) {
+// A window's surface, and a top-down RGBA8 image wrapped as a surface (freed by the caller).
+std::pair<SDL_Surface*, SDL_Surface*> surfaces(SDL_Window* win, const std::vector<uint32_t>& pixels,
+                                               int w, int h) {
   SDL_Surface* dst = SDL_GetWindowSurface(win);
   if (!dst)
     sdlFail("no window surface");
@@ -77,6 +79,12 @@ SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, in
                                                         32, w * 4, SDL_PIXELFORMAT_RGBA32);
   if (!src)
     sdlFail("cannot wrap the image");
+  return {dst, src};
+}
+
+// Shows a top-down RGBA8 image in the window, letterboxed; returns where it went.
+SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, int h) {
+  const auto [dst, src] = surfaces(win, pixels, w, h);
   SDL_FillRect(dst, nullptr, SDL_MapRGB(dst->format, 0, 0, 0));
   SDL_Rect r = letterbox(dst->w, dst->h, w, h);
   if (r.w == w && r.h == h)
@@ -92,13 +100,7 @@ SDL_Rect present(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, in
 // rectangles (image coordinates) are copied and updated.
 void presentParts(SDL_Window* win, const std::vector<uint32_t>& pixels, int w, int h,
                   const SDL_Rect& at, std::vector<SDL_Rect> parts) {
-  SDL_Surface* dst = SDL_GetWindowSurface(win);
-  if (!dst)
-    sdlFail("no window surface");
-  SDL_Surface* src = SDL_CreateRGBSurfaceWithFormatFrom(const_cast<uint32_t*>(pixels.data()), w, h,
-                                                        32, w * 4, SDL_PIXELFORMAT_RGBA32);
-  if (!src)
-    sdlFail("cannot wrap the image");
+  const auto [dst, src] = surfaces(win, pixels, w, h);
   for (SDL_Rect& r : parts) {
     SDL_Rect to{at.x + r.x, at.y + r.y, r.w, r.h};
     SDL_BlitSurface(src, &r, dst, &to);
