@@ -7,7 +7,8 @@ pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
 add_library(installation
   src/script.cpp
   src/live.cpp
-  src/app.cpp)
+  src/app.cpp
+  src/tracker.cpp)
 target_include_directories(installation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(installation
   PUBLIC projection raster scene figures glm::glm

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -11,6 +12,7 @@
 #include <figures/template_sheet.h>
 #include <fmt/format.h>
 #include <installation/app.h>
+#include <installation/tracker.h>
 #include <unistd.h>
 
 #include <projection/errors.h>
@@ -203,6 +205,15 @@ AppResult runApp(const AppOptions& o) {
                                  fmt::format("{}: there {} {} display{} (0 to {})", o.display,
                                              displays == 1 ? "is" : "are", displays,
                                              displays == 1 ? "" : "s", displays - 1));
+  std::optional<UdpTracker> tracker;
+  if (o.trackerPort > 0) {
+    if (!live.site().tracker)
+      throw projection::InputError(live.site().file, 0, "tracker",
+                                   "--tracker needs the site's [tracker] table (where the "
+                                   "tracker's positions lie in the site frame)");
+    tracker.emplace(o.trackerPort);
+  }
+  std::vector<double> latencies;
   const int W = live.frame().width, H = live.frame().height;
   const uint32_t projectorFlags = o.fullscreen ? uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u;
   Window projector(SDL_CreateWindow(
@@ -320,6 +331,13 @@ AppResult runApp(const AppOptions& o) {
       mouseDown = o.script[next].down;
       live.pen(o.script[next++]);
     }
+    // The tracker's newest position, if one came: the eye for this frame.
+    std::optional<Clock::time_point> trackedAt;
+    if (tracker)
+      if (const auto latest = tracker->poll()) {
+        live.track(live.site().tracker->toSite(latest->pose.position));
+        trackedAt = latest->arrived;
+      }
     live.advance(now - last);
     last = now;
 
@@ -353,6 +371,9 @@ AppResult runApp(const AppOptions& o) {
       overlay(frame, W, H, lines);
     }
     present(projector.w, frame, W, H);
+    if (trackedAt) // from the datagram's arrival to the frame that shows it presented
+      latencies.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - *trackedAt).count());
     // The template window only when the pen or the window changed (it is a still picture):
     // the whole of it after a window event, else the pen mark's old and new places alone.
     if (tplDirty || penMm != shownPen || mouseDown != shownDown) {
@@ -409,6 +430,12 @@ AppResult runApp(const AppOptions& o) {
   }
   result.counts.msMedian = median(intervals);
   result.counts.rssKbEnd = residentKb();
+  if (tracker) {
+    result.counts.tracker = true;
+    result.counts.trackerReceived = tracker->received();
+    result.counts.trackerDropped = tracker->dropped();
+    result.counts.trackerLatencyMsMedian = median(latencies);
+  }
   if (intervals.size() > kWarmUpFrames) {
     std::vector<double> warm(intervals.begin() + kWarmUpFrames, intervals.end());
     std::sort(warm.begin(), warm.end());

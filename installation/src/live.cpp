@@ -45,15 +45,22 @@ Live::Live(const LiveOptions& o)
 
 Live::~Live() = default;
 
-void Live::setEye(const glm::dvec3& eye) {
+bool Live::setEye(const glm::dvec3& eye) {
   projection::Site s = site_;
   s.viewing.eye = eye;
   try {
     frame_ = scene::withSite(frame_, s); // the projection for that eye, as rtb explain gives it
+    state_.eye = eye;
+    return true;
   } catch (const std::exception&) {
     ++eyesRefused_; // an eye the site cannot use (behind the window, ...): the old one stays
     state_.eye = frame_.site.viewing.VP;
+    return false;
   }
+}
+
+bool Live::track(const glm::dvec3& eye) {
+  return setEye(eye);
 }
 
 void Live::burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody,
@@ -163,6 +170,10 @@ std::string stateJson(const Live& live, const RunCounts& counts) {
   j["rss_kb_warm"] = counts.rssKbWarm;
   j["rss_kb_end"] = counts.rssKbEnd;
   j["eyes_refused"] = live.eyesRefused();
+  if (counts.tracker)
+    j["tracker"] = {{"received", counts.trackerReceived},
+                    {"dropped", counts.trackerDropped},
+                    {"latency_ms_median", counts.trackerLatencyMsMedian}};
   if (live.lod())
     j["linen_triangles"] = scene::outerLayerTriangles(live.frame());
   return j.dump(2) + "\n";

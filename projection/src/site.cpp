@@ -22,9 +22,9 @@ Site parseSite(std::string_view text, const std::string& file) {
   const toml::table root = parseToml(text, file);
   for (auto&& [key, node] : root) {
     const std::string_view k = key.str();
-    if (k != "window" && k != "viewer" && k != "frustum" && k != "projector")
+    if (k != "window" && k != "viewer" && k != "frustum" && k != "projector" && k != "tracker")
       throw InputError(file, lineOfNode(node), std::string(k),
-                       "unknown table (expected window, viewer, frustum, projector)");
+                       "unknown table (expected window, viewer, frustum, projector, tracker)");
     if (!node.is_table())
       throw InputError(file, lineOfNode(node), std::string(k), "must be a table");
     site.lines[std::string(k)] = lineOfNode(node);
@@ -40,8 +40,10 @@ Site parseSite(std::string_view text, const std::string& file) {
   site.viewing.window.height = window.number("height");
 
   TomlFields viewer(file, site.lines, *top.table("viewer", true), "viewer");
-  viewer.allowOnly({"eye"});
+  viewer.allowOnly({"eye", "eye_separation"});
   site.viewing.eye = viewer.vec3("eye");
+  site.eyeSeparation =
+      viewer.numberIn("eye_separation", 0.0, kMaxEyeSeparation, kDefaultEyeSeparation);
 
   TomlFields frustum(file, site.lines, *top.table("frustum", true), "frustum");
   frustum.allowOnly({"far", "near"});
@@ -77,6 +79,30 @@ Site parseSite(std::string_view text, const std::string& file) {
             fmt::format("unknown z row \"{}\" (expected paper, normalised or near-exact)", *z));
       site.zRow = *parsed;
     }
+  }
+  if (const toml::table* tt = top.table("tracker", false)) {
+    TomlFields tr(file, site.lines, *tt, "tracker");
+    tr.allowOnly({"origin", "x_axis", "y_axis", "unit_m"});
+    TrackerMapping m;
+    m.origin = tr.vec3("origin");
+    const dvec3 x = tr.vec3("x_axis"), y = tr.vec3("y_axis");
+    if (!(glm::length(x) > 0))
+      tr.fail(*tt->get("x_axis"), "tracker.x_axis", "must not be zero");
+    if (!(glm::length(y) > 0))
+      tr.fail(*tt->get("y_axis"), "tracker.y_axis", "must not be zero");
+    m.xAxis = glm::normalize(x);
+    m.yAxis = glm::normalize(y);
+    const double c = glm::dot(m.xAxis, m.yAxis);
+    if (std::abs(c) > kMaxUpNormalCosine)
+      tr.fail(*tt->get("y_axis"), "tracker.y_axis",
+              fmt::format("must be perpendicular to x_axis (cos = {:.3g}, at most {:g})", c,
+                          kMaxUpNormalCosine));
+    if (tt->get("unit_m")) {
+      m.unitMetres = tr.numberIn("unit_m", 0.0, 1e3, 0.01);
+      if (!(m.unitMetres > 0))
+        tr.fail(*tt->get("unit_m"), "tracker.unit_m", "must be above 0");
+    }
+    site.tracker = m;
   }
   return site;
 }

@@ -1,8 +1,17 @@
 // The live model without a window: strokes move the frame's planes and eye, start particle
 // bursts that the rasteriser blends into the frame; scripts and their bad input.
+#include <array>
+#include <bit>
+#include <cmath>
+
+#include <arpa/inet.h>
 #include <catch2/catch.hpp>
 #include <installation/live.h>
 #include <installation/script.h>
+#include <installation/tracker.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <projection/errors.h>
 #include <scene/instance.h>
@@ -67,9 +76,10 @@ TEST_CASE("a peel stroke moves the linen's plane in the frame and bursts particl
   REQUIRE(differing(live.render(), before) == 0);
 }
 
-TEST_CASE("a gallery hit re-projects the frame for the new eye; an eye the site refuses is kept "
-          "out",
-          "[installation]") {
+TEST_CASE(
+    "a gallery hit re-projects the frame for the new eye, and an eye the site refuses is kept "
+    "out",
+    "[installation]") {
   Live live(small());
   const scene::TemplateIcon& g = *live.sheet().find("gallery");
   // Ring 4, to the left of the table: (-3.1, 0) m, eye 3.8 m up.
@@ -97,7 +107,7 @@ TEST_CASE("a gallery hit re-projects the frame for the new eye; an eye the site 
   REQUIRE(low.frame().site.clipFromWorld == clip);
 }
 
-TEST_CASE("scripts: JSON lines of pen samples; every bad line names the file, line and field",
+TEST_CASE("scripts: JSON lines of pen samples, every bad line naming the file, line and field",
           "[installation]") {
   const std::vector<scene::PenSample> s =
       parseScript("{\"t\": 0, \"x_mm\": 1.5, \"y_mm\": 2, \"down\": true}\n\n"
@@ -137,4 +147,68 @@ TEST_CASE("scripts: JSON lines of pen samples; every bad line names the file, li
       REQUIRE(std::string(e.what()).find('\n') == std::string::npos);
     }
   }
+}
+
+TEST_CASE("OpenTrack datagrams: six little-endian doubles, anything else malformed",
+          "[installation][tracker]") {
+  auto datagram = [](std::array<double, 6> v) {
+    std::vector<uint8_t> d;
+    for (double x : v) {
+      const uint64_t bits = std::bit_cast<uint64_t>(x);
+      for (int b = 0; b < 8; ++b)
+        d.push_back(static_cast<uint8_t>(bits >> (8 * b)));
+    }
+    return d;
+  };
+  const auto ok = parseOpenTrack(datagram({12.5, -30.0, 80.25, 10.0, -5.0, 1.5}));
+  REQUIRE(ok);
+  REQUIRE(ok->position == glm::dvec3(12.5, -30.0, 80.25));
+  REQUIRE(ok->yawPitchRoll == glm::dvec3(10.0, -5.0, 1.5));
+  std::vector<uint8_t> shortOne = datagram({1, 2, 3, 4, 5, 6});
+  shortOne.pop_back();
+  REQUIRE_FALSE(parseOpenTrack(shortOne));
+  std::vector<uint8_t> longOne = datagram({1, 2, 3, 4, 5, 6});
+  longOne.push_back(0);
+  REQUIRE_FALSE(parseOpenTrack(longOne));
+  REQUIRE_FALSE(parseOpenTrack(datagram({1, std::nan(""), 3, 4, 5, 6})));
+  REQUIRE_FALSE(parseOpenTrack(datagram({1, 2, 3, 4, 5, INFINITY})));
+  REQUIRE_FALSE(parseOpenTrack(datagram({1, 2, 2e5, 4, 5, 6})));
+  REQUIRE_FALSE(parseOpenTrack({}));
+}
+
+TEST_CASE("a UDP tracker on loopback: the newest well-formed datagram, the malformed counted",
+          "[installation][tracker]") {
+  UdpTracker tracker(0, true); // a free port
+  const int s = ::socket(AF_INET, SOCK_DGRAM, 0);
+  REQUIRE(s >= 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<uint16_t>(tracker.port()));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  auto send = [&](const std::vector<uint8_t>& d) {
+    REQUIRE(::sendto(s, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
+            static_cast<ssize_t>(d.size()));
+  };
+  auto datagram = [](double x, double y, double z) {
+    std::vector<uint8_t> d;
+    for (double v : {x, y, z, 0.0, 0.0, 0.0})
+      for (int b = 0; b < 8; ++b)
+        d.push_back(static_cast<uint8_t>(std::bit_cast<uint64_t>(v) >> (8 * b)));
+    return d;
+  };
+  REQUIRE_FALSE(tracker.poll()); // nothing yet
+  send(datagram(1, 2, 3));
+  send(std::vector<uint8_t>(20, 7)); // malformed: too short
+  send(datagram(4, 5, 6));
+  send(std::vector<uint8_t>(600, 1)); // malformed: too long (and longer than the buffer)
+  ::usleep(20000);
+  const auto latest = tracker.poll();
+  REQUIRE(latest);
+  REQUIRE(latest->pose.position == glm::dvec3(4, 5, 6));
+  REQUIRE(tracker.received() == 4);
+  REQUIRE(tracker.dropped() == 2);
+  REQUIRE_FALSE(tracker.poll());
+  ::close(s);
+  // A port taken: a clear error.
+  REQUIRE_THROWS_AS(UdpTracker(tracker.port(), true), std::runtime_error);
 }

@@ -89,6 +89,23 @@ TEST_CASE("site files: optional keys and defaults", "[projection][site]") {
   // Integers are numbers too.
   REQUIRE(parseSite(defaultWith("width  = 0.60", "width = 1"), "int.toml").viewing.window.width ==
           1.0);
+
+  // The eye separation (stereo) and the head tracker's frame.
+  REQUIRE(defaultSite().eyeSeparation == kDefaultEyeSeparation);
+  REQUIRE_FALSE(defaultSite().tracker);
+  const Site tracked = parseSite(std::string(defaultSiteText()) +
+                                     "\n[tracker]\norigin = [0.0, -3.0, 2.0]\n"
+                                     "x_axis = [2.0, 0.0, 0.0]\ny_axis = [0.0, 0.0, 1.0]\n",
+                                 "tracked.toml");
+  REQUIRE(tracked.tracker);
+  REQUIRE(tracked.tracker->unitMetres == 0.01);
+  // The tracker's x to the site's x, its y up, its z (x cross y) towards the site's -y; cm.
+  const dvec3 e = tracked.tracker->toSite({10.0, 50.0, 20.0});
+  REQUIRE(glm::length(e - dvec3(0.1, -3.2, 2.5)) < 1e-12);
+  REQUIRE(parseSite(defaultWith("eye = [0.8, -2.5, 3.3]", "eye = [0.8, -2.5, 3.3]\n"
+                                                          "eye_separation = 0.07"),
+                    "sep.toml")
+              .eyeSeparation == 0.07);
 }
 
 TEST_CASE("site files: every bad input names the file, line and field", "[projection][site]") {
@@ -151,6 +168,25 @@ TEST_CASE("site files: every bad input names the file, line and field", "[projec
        "z_row"},
       {"throw ratio <= 0", defaultWith("throw_ratio = 2.8", "throw_ratio = 0"),
        "projector.throw_ratio", "throw_ratio = 0"},
+      {"eye separation too wide",
+       defaultWith("eye = [0.8, -2.5, 3.3]", "eye = [0.8, -2.5, 3.3]\neye_separation = 0.8"),
+       "viewer.eye_separation", "eye_separation = 0.8"},
+      {"tracker axes not perpendicular",
+       std::string(defaultSiteText()) + "\n[tracker]\norigin = [0, 0, 0]\nx_axis = [1, 0, 0]\n"
+                                        "y_axis = [1, 1, 0]\n",
+       "tracker.y_axis", "y_axis = [1, 1, 0]"},
+      {"tracker axis zero",
+       std::string(defaultSiteText()) + "\n[tracker]\norigin = [0, 0, 0]\nx_axis = [0, 0, 0]\n"
+                                        "y_axis = [0, 1, 0]\n",
+       "tracker.x_axis", "x_axis = [0, 0, 0]"},
+      {"tracker unit zero",
+       std::string(defaultSiteText()) + "\n[tracker]\norigin = [0, 0, 0]\nx_axis = [1, 0, 0]\n"
+                                        "y_axis = [0, 1, 0]\nunit_m = 0\n",
+       "tracker.unit_m", "unit_m = 0"},
+      {"tracker unknown key",
+       std::string(defaultSiteText()) + "\n[tracker]\norigin = [0, 0, 0]\nx_axis = [1, 0, 0]\n"
+                                        "y_axis = [0, 1, 0]\nport = 4242\n",
+       "tracker.port", "port = 4242"},
       {"up hint along the axis",
        defaultWith("up_hint     = [0.0, 0.0, 1.0]", "up_hint     = [0.0, 3.4, -1.8]"),
        "projector.up_hint", "up_hint     = [0.0, 3.4, -1.8]"},

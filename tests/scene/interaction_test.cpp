@@ -97,7 +97,7 @@ TEST_CASE("a stroke beside a peel line sets the fraction of the pen projected on
   REQUIRE(hover.pose.peel[size_t(PhantomObject::Linen)] == 0.0);
 }
 
-TEST_CASE("the turntable angle is counter-clockwise from the sheet's up; the gallery gives "
+TEST_CASE("the turntable angle is counter-clockwise from the sheet's up, and the gallery gives "
           "the eye of the ring hit",
           "[scene][interaction]") {
   const glm::dvec2 c(140, 48);

@@ -1,14 +1,23 @@
 // rtb installation as a user runs it, under SDL's offscreen driver: a scripted session
 // through every kind of icon, the state, the last frame and the template written at the end,
 // and bad input refused before any window opens.
+#include <atomic>
+#include <bit>
 #include <filesystem>
 #include <random>
+#include <thread>
 
 #include <OpenImageIO/imageio.h>
+#include <arpa/inet.h>
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <installation/tracker.h>
+#include <netinet/in.h>
 #include <nlohmann/json.hpp>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <projection/site.h>
 #include <scene/interaction.h>
 #include <scene/scene_file.h>
 
@@ -112,6 +121,11 @@ TEST_CASE("rtb installation refuses bad input with one line before a window open
       {"installation --display 7 --frames 1" + dump, "--display: 7: there"},
       {"installation --size 0x10 --frames 1" + dump, "--size \"0x10\": expected WIDTHxHEIGHT"},
       {"installation --frames 1 --dump /proc/version/x", "/proc/version"},
+      {"installation --frames 1 --tracker udp:0" + dump, "--tracker \"udp:0\": expected udp:PORT"},
+      {"installation --frames 1 --tracker tcp:4242" + dump, "expected udp:PORT"},
+      {"installation --frames 1 --tracker udp:70000" + dump, "expected udp:PORT"},
+      {"installation --frames 1 --tracker udp:4242" + dump,
+       "sites/gustavianum.toml: tracker: --tracker needs the site's [tracker] table"},
   };
   for (const Case& c : cases) {
     const testutil::Run r = rtb(c.args, kOffscreen);
@@ -180,4 +194,61 @@ TEST_CASE("soak: 10,000 frames of random strokes through every icon, resident me
                    kFrames, j.at("ms_median").get<double>(), j.at("ms_p99").get<double>(),
                    j.at("ms_max").get<double>(),
                    j.at("ms_max").get<double>() / j.at("ms_median").get<double>(), warm, end));
+}
+
+TEST_CASE("rtb installation --tracker: the eye from OpenTrack datagrams on loopback, the "
+          "malformed dropped and counted",
+          "[tools][installation][tracker]") {
+  Scratch s;
+  const std::string site =
+      s.write("tracked.toml", std::string(projection::defaultSiteText()) +
+                                  "\n[tracker]\norigin = [0.0, -3.0, 2.0]\n"
+                                  "x_axis = [1.0, 0.0, 0.0]\ny_axis = [0.0, 0.0, 1.0]\n");
+  int port = 0;
+  {
+    installation::UdpTracker probe(0, true); // a free port, given back at once
+    port = probe.port();
+  }
+  // Good datagrams at (30, 120, 40) cm, every tenth malformed, for longer than the run.
+  std::atomic<bool> stop = false;
+  std::thread sender([&] {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<uint16_t>(port));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    std::vector<uint8_t> good;
+    for (double v : {30.0, 120.0, 40.0, 5.0, 0.0, 0.0})
+      for (int b = 0; b < 8; ++b)
+        good.push_back(static_cast<uint8_t>(std::bit_cast<uint64_t>(v) >> (8 * b)));
+    const std::vector<uint8_t> bad(13, 0xFF);
+    for (int k = 0; !stop && k < 4000; ++k) {
+      const std::vector<uint8_t>& d = k % 10 == 9 ? bad : good;
+      ::sendto(fd, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      ::usleep(5000);
+    }
+    ::close(fd);
+  });
+  const fs::path out = s.dir / "dump";
+  const testutil::Run r =
+      rtb(fmt::format("installation --site \"{}\" --size 64x48 --tracker udp:{} --seconds 3 "
+                      "--dump \"{}\"",
+                      site, port, out.string()),
+          kOffscreen);
+  stop = true;
+  sender.join();
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "state.json"));
+  INFO(j.dump());
+  // (30, 120, 40) cm: x to the site's x, y up, z towards the site's -y.
+  REQUIRE(j.at("eye").at(0).get<double>() == Approx(0.3));
+  REQUIRE(j.at("eye").at(1).get<double>() == Approx(-3.0 - 0.4));
+  REQUIRE(j.at("eye").at(2).get<double>() == Approx(2.0 + 1.2));
+  const nlohmann::json& t = j.at("tracker");
+  REQUIRE(t.at("received").get<int>() > 50);
+  REQUIRE(t.at("dropped").get<int>() > 5);
+  REQUIRE(t.at("dropped").get<int>() < t.at("received").get<int>() / 5);
+  REQUIRE(t.at("latency_ms_median").get<double>() > 0.0);
+  REQUIRE(t.at("latency_ms_median").get<double>() < 1000.0);
 }

@@ -449,7 +449,7 @@ Command addTemplate(CLI::App& app) {
 Command addInstallation(CLI::App& app) {
   struct State {
     rtb::InstallationRequest request;
-    std::string size, isa = "best";
+    std::string size, isa = "best", tracker;
     bool noOverlay = false;
   };
   auto st = std::make_shared<State>();
@@ -484,6 +484,9 @@ Command addInstallation(CLI::App& app) {
   cmd->add_option("--screenshots", a.screenshots,
                   "Where the screenshot key writes (default: the current directory)");
   cmd->add_option("--seed", a.live.seed, "Seed of the particles (default 1)");
+  cmd->add_option("--tracker", st->tracker,
+                  "udp:PORT: the eye from a head tracker speaking OpenTrack's UDP protocol, "
+                  "mapped by the site's [tracker] table");
   cmd->footer("Keys:\n" + installation::keyHelp());
   return {cmd, [st] {
             installation::AppOptions& o = st->request.app;
@@ -494,6 +497,20 @@ Command addInstallation(CLI::App& app) {
                                            raster::toString(o.live.raster.isa)));
             if (!st->size.empty())
               parseSize(st->size, o.live.width, o.live.height);
+            if (!st->tracker.empty()) {
+              const std::string_view t = st->tracker;
+              int port = 0;
+              const char* end = t.data() + t.size();
+              const auto [p, ec] =
+                  t.rfind("udp:", 0) == 0
+                      ? std::from_chars(t.data() + 4, end, port)
+                      : std::from_chars_result{t.data(), std::errc::invalid_argument};
+              if (ec != std::errc() || p != end || port < 1 || port > 65535)
+                throw UsageError(fmt::format(
+                    "--tracker {}: expected udp:PORT, the port an integer within [1, 65535]",
+                    projection::quote(st->tracker)));
+              o.trackerPort = port;
+            }
             if (o.live.targetFps < 0.0 ||
                 (o.live.targetFps == 0.0 && st->request.app.live.targetFps != 0.0))
               throw UsageError("--target-fps: must be above 0");

@@ -25,6 +25,7 @@ struct AppOptions {
   bool overlay = true;
   double templatePxPerMm = 3.0;  // the template window's size
   std::string screenshots = "."; // where the screenshot key writes
+  int trackerPort = 0;           // > 0: head tracking from OpenTrack datagrams on this UDP port
 };
 
 struct AppResult {

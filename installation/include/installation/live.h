@@ -54,6 +54,9 @@ public:
   // One pen sample: interpreted (scene::applyPen), a particle burst along each clip plane it
   // moved, the eye and the pose taken into the frame.
   scene::PenEffect pen(const scene::PenSample& sample);
+  // The viewer from a head tracker (site frame): the frame re-projected for it, as a gallery
+  // hit does; false (the eye before kept, counted in eyesRefused) where the site cannot use it.
+  bool track(const glm::dvec3& eye);
   // dt seconds pass: the pop-up animation and the particles move on.
   void advance(double dt);
   // Back to the scene's own pose and the site's eye, no particles.
@@ -65,7 +68,7 @@ public:
 private:
   void burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody,
              double moved);
-  void setEye(const glm::dvec3& eye);
+  bool setEye(const glm::dvec3& eye);
 
   LiveOptions options_;
   scene::Scene scene_;
@@ -90,6 +93,11 @@ struct RunCounts {
   double msMax = 0, msP99 = 0;           // frame to frame, after the first kWarmUpFrames
   // Resident memory (kB, /proc/self/statm) after the warm-up frames and at the end.
   uint64_t rssKbWarm = 0, rssKbEnd = 0;
+  // Head tracking (--tracker): datagrams read, malformed ones dropped, and the median time
+  // from a datagram's arrival to the frame that showed it presented.
+  bool tracker = false;
+  uint64_t trackerReceived = 0, trackerDropped = 0;
+  double trackerLatencyMsMedian = 0;
 };
 inline constexpr uint64_t kWarmUpFrames = 100;
 std::string stateJson(const Live& live, const RunCounts& counts);

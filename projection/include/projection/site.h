@@ -4,13 +4,18 @@
 // Schema (metres, world frame, z up; every key below is the only spelling accepted,
 // and an unknown key is an error):
 //   [window]    centre, normal, up (3 numbers each), width, height (numbers > 0)
-//   [viewer]    eye (3 numbers)
+//   [viewer]    eye (3 numbers), eye_separation (optional, metres in [0, 0.5], default 0.065:
+//               stereo's two eyes either side of eye)
 //   [frustum]   far (> 0; glFrustum far = d + far), near (optional, explicit near distance)
 //   [projector] optional: position, look_at, up_hint (3 numbers), throw_ratio (> 0),
 //               resolution (2 integers), lens_shift (2 numbers, default [0, 0]),
 //               keystone ("exact" | "paper" | "paper-printed" | "none", default "exact"),
 //               z_row ("paper" | "normalised" | "near-exact", default by mode; an
 //               extension of the schema in ARCHITECTURE.md)
+//   [tracker]   optional: where a head tracker's positions lie in the site frame: origin
+//               (3 numbers, metres), x_axis and y_axis (3 numbers each, perpendicular: the
+//               tracker's axes in the site frame; z is x cross y), unit_m (> 0, metres per
+//               tracker unit, default 0.01: OpenTrack sends centimetres)
 // Numbers may be written as integers; they must be finite and at most kMaxMagnitude
 // in absolute value. Without [projector] the keystone is "none".
 #pragma once
@@ -32,12 +37,27 @@ namespace projection {
 // Largest absolute value accepted for any number in a site file (10 km).
 inline constexpr double kMaxMagnitude = 1e4;
 
+// The map from a head tracker's frame into the site frame ([tracker]).
+struct TrackerMapping {
+  dvec3 origin{0.0};
+  dvec3 xAxis{1.0, 0.0, 0.0}, yAxis{0.0, 1.0, 0.0}; // unit, perpendicular
+  double unitMetres = 0.01;
+  dvec3 toSite(const dvec3& p) const {
+    return origin + unitMetres * (p.x * xAxis + p.y * yAxis + p.z * glm::cross(xAxis, yAxis));
+  }
+};
+
+inline constexpr double kDefaultEyeSeparation = 0.065;
+inline constexpr double kMaxEyeSeparation = 0.5;
+
 struct Site {
   std::string file; // the path as given, or the name of the built-in default
   ViewingInput viewing;
   std::optional<Projector> projector;
   KeystoneMode keystone = KeystoneMode::None;
   std::optional<ZRow> zRow;
+  double eyeSeparation = kDefaultEyeSeparation;
+  std::optional<TrackerMapping> tracker;
   // Line of each field ("window.up") in the file, for error messages.
   FieldLines lines;
 
