@@ -421,7 +421,8 @@ AppResult runApp(const AppOptions& o) {
     if (result.counts.frames > 0)
       intervals.push_back((end - lastFrame) * 1e3);
     lastFrame = end;
-    if (++result.counts.frames == kWarmUpFrames)
+    if (++result.counts.frames >= kWarmUpFrames && end >= kWarmUpSeconds &&
+        result.counts.rssKbWarm == 0)
       result.counts.rssKbWarm = residentKb();
     if ((o.frames > 0 && result.counts.frames >= o.frames) || (o.seconds > 0 && end >= o.seconds) ||
         (o.scripted && o.frames == 0 && o.seconds == 0 && next == o.script.size() &&

@@ -91,7 +91,8 @@ struct RunCounts {
   uint64_t frames = 0;
   double msMedian = 0, drawMsMedian = 0; // frame to frame, and our rasteriser's draw
   double msMax = 0, msP99 = 0;           // frame to frame, after the first kWarmUpFrames
-  // Resident memory (kB, /proc/self/statm) after the warm-up frames and at the end.
+  // Resident memory (kB, /proc/self/statm) after the warm-up (kWarmUpFrames and
+  // kWarmUpSeconds, the particles' longest life: their buffers have grown) and at the end.
   uint64_t rssKbWarm = 0, rssKbEnd = 0;
   // Head tracking (--tracker): datagrams read, malformed ones dropped, and the median time
   // from a datagram's arrival to the frame that showed it presented.
@@ -100,6 +101,7 @@ struct RunCounts {
   double trackerLatencyMsMedian = 0;
 };
 inline constexpr uint64_t kWarmUpFrames = 100;
+inline constexpr double kWarmUpSeconds = 2.0;
 std::string stateJson(const Live& live, const RunCounts& counts);
 
 } // namespace installation
