@@ -107,6 +107,17 @@ Site parseSite(std::string_view text, const std::string& file) {
   return site;
 }
 
+std::array<dvec3, 2> stereoEyes(const Site& site) {
+  const ViewingInput& v = site.viewing;
+  const dvec3 gaze = v.window.centre - v.eye;
+  dvec3 right = glm::cross(gaze, dvec3(0.0, 0.0, 1.0));
+  if (glm::length(right) < 1e-9 * std::max(1.0, glm::length(gaze))) // looking straight down
+    right = glm::cross(v.window.up, v.window.normal);
+  right = glm::normalize(right);
+  const dvec3 half = 0.5 * site.eyeSeparation * right;
+  return {v.eye - half, v.eye + half};
+}
+
 Site loadSite(const std::string& path) {
   return parseSite(readTextFile(path, "site file"), path);
 }

@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <projection/site.h>
@@ -135,4 +136,38 @@ TEST_CASE("rtb render --triangles and rtb texture", "[tools][render]") {
       for (int k = 0; k < 4; ++k)
         REQUIRE(file[(size_t(63 - y) * 64 + x) * 4 + k] ==
                 uint8_t(texels[size_t(y) * 64 + x] >> (8 * k)));
+}
+
+TEST_CASE("rtb render --stereo: each eye half the separation along the viewer's right, each "
+          "image the frame of a site with that eye",
+          "[tools][render][stereo]") {
+  Scratch s;
+  const fs::path out = s.dir / "pair";
+  const testutil::Run r = rtb("render --stereo --size 96x72 --out \"" + out.string() + "\"");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "frame.json"));
+  const nlohmann::json& st = j.at("stereo");
+  const glm::dvec3 left(st.at("left_eye")[0], st.at("left_eye")[1], st.at("left_eye")[2]);
+  const glm::dvec3 right(st.at("right_eye")[0], st.at("right_eye")[1], st.at("right_eye")[2]);
+  const projection::Site site = projection::defaultSite();
+  const glm::dvec3 eye = site.viewing.eye, gaze = site.viewing.window.centre - eye;
+  REQUIRE(glm::length(right - left) == Approx(projection::kDefaultEyeSeparation));
+  REQUIRE(glm::length(0.5 * (left + right) - eye) < 1e-12);
+  REQUIRE(std::abs(right.z - left.z) < 1e-12);             // level
+  REQUIRE(std::abs(glm::dot(right - left, gaze)) < 1e-12); // across the gaze
+  REQUIRE(glm::cross(gaze, right - left).z < 0.0);         // the right eye to the right
+  REQUIRE(projection::stereoEyes(site)[0] == left);
+  // The left image is rtb render's for a site whose eye is the left one, byte for byte.
+  std::string text(projection::defaultSiteText());
+  const std::string from = "eye = [0.8, -2.5, 3.3]";
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(),
+               fmt::format("eye = [{:.17g}, {:.17g}, {:.17g}]", left.x, left.y, left.z));
+  const std::string leftSite = s.write("left.toml", text);
+  const testutil::Run l = rtb("render --site \"" + leftSite + "\" --size 96x72 --out \"" +
+                              (s.dir / "l").string() + "\"");
+  REQUIRE(l.exitCode == 0);
+  REQUIRE(slurp(out / "color_left.png") == slurp(s.dir / "l" / "color.png"));
+  REQUIRE(slurp(out / "color_left.png") != slurp(out / "color_right.png"));
 }

@@ -210,6 +210,9 @@ Command addRender(CLI::App& app) {
                     "Site file (TOML); default: the scene's, else the built-in "
                     "sites/gustavianum.toml");
   cmd->add_option("--out", st->request.outDir, "Output directory (default: out)");
+  cmd->add_flag("--stereo", st->request.stereo,
+                "Also each eye of the stereo pair (viewer.eye_separation apart, the same "
+                "projector's keystone): color_left.png, color_right.png");
   return {cmd, [st] {
             st->frame->finish();
             const auto parallelism = allowThreads(st->request.frame.threads);

@@ -1,3 +1,4 @@
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -115,8 +116,30 @@ RenderResult runRender(const RenderRequest& req) {
              {"resolve", resolveMs},
              {"total", stats.ms.total() + resolveMs}};
 
+  // The stereo pair: the same frame for each eye (the site's eye moved half the separation).
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> eyes;
+  if (req.stereo) {
+    const std::array<glm::dvec3, 2> e = projection::stereoEyes(sp.site);
+    ordered_json stereo;
+    stereo["eye_separation"] = sp.site.eyeSeparation;
+    for (int k = 0; k < 2; ++k) {
+      projection::Site s = sp.site;
+      s.viewing.eye = e[k];
+      const scene::FrameSpec eyeFrame = scene::withSite(frame, s);
+      raster::Framebuffer efb(width, height);
+      rasterizer.draw(efb, scene::drawCalls(eyeFrame), raster::ClearValues{});
+      const std::string name = k == 0 ? "left" : "right";
+      eyes.emplace_back("color_" + name + ".png", raster::resolveColor(efb));
+      stereo[name + "_eye"] = {e[k].x, e[k].y, e[k].z};
+      stereo[name + "_clip_from_world"] = jsonRows(eyeFrame.site.clipFromWorld);
+    }
+    j["stereo"] = stereo;
+  }
+
   Outputs out(req.outDir);
   try {
+    for (const auto& [name, rgba] : eyes)
+      scene::writeRgba8(out.temp(name), width, height, rgba);
     scene::writeRgba8(out.temp("color.png"), width, height, color);
     scene::writeFloat(out.temp("depth.exr"), width, height, depth);
     scene::writeUint32(out.temp("prim.exr"), width, height, prim);
@@ -139,11 +162,11 @@ RenderResult runRender(const RenderRequest& req) {
                             c.targetFps, c.budgetMs, tried, c.levels[c.chosen].triangles,
                             c.levels[c.chosen].ms, c.met ? "" : ", the smallest: none meets it");
   }
-  r.summary +=
-      fmt::format("rtb render: {} triangles, {} fragments, {}x{} on {} with {} threads in "
-                  "{:.2f} ms; wrote {}/color.png, depth.exr, prim.exr, frame.json",
-                  stats.submitted, stats.pixelsShaded, width, height, raster::toString(stats.isa),
-                  stats.threads, stats.ms.total(), req.outDir);
+  r.summary += fmt::format("rtb render: {} triangles, {} fragments, {}x{} on {} with {} threads in "
+                           "{:.2f} ms; wrote {}/color.png, depth.exr, prim.exr, frame.json{}",
+                           stats.submitted, stats.pixelsShaded, width, height,
+                           raster::toString(stats.isa), stats.threads, stats.ms.total(), req.outDir,
+                           req.stereo ? ", color_left.png, color_right.png" : "");
   return r;
 }
 

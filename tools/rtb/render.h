@@ -27,6 +27,9 @@ struct FrameRequest {
 struct RenderRequest {
   FrameRequest frame;
   std::string outDir = "out";
+  // Also each eye of the stereo pair (projection::stereoEyes): color_left.png and
+  // color_right.png, through the same projector's keystone.
+  bool stereo = false;
 };
 
 struct RenderResult {
@@ -41,7 +44,8 @@ struct RenderResult {
 // projection::InputError for bad input.
 scene::FrameSpec describeInputs(const FrameRequest& request);
 
-// Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir.
+// Renders and writes color.png, depth.exr, prim.exr and frame.json into outDir (with
+// stereo, also color_left.png and color_right.png).
 // Throws projection::InputError for bad input (then nothing is written).
 RenderResult runRender(const RenderRequest& request);
 

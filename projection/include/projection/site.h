@@ -20,6 +20,7 @@
 // in absolute value. Without [projector] the keystone is "none".
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <optional>
@@ -63,6 +64,12 @@ struct Site {
 
   int lineOf(std::string_view field) const;
 };
+
+// Stereo's two eyes (left, right): the site's eye moved by half the eye separation each way
+// along the viewer's right, the horizontal direction across the gaze to the window centre
+// (gaze x world up; the window's h where the gaze is vertical). Dual-piped, as the paper
+// designed it: each eye's frustum through the same projector's keystone.
+std::array<dvec3, 2> stereoEyes(const Site& site);
 
 // Parses and validates the form of a site (keys, types, ranges). `file` names the
 // source in errors. Throws InputError.
