@@ -28,6 +28,21 @@ double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// The frame statistics keep at most this many samples each (about 3 hours at 100 Hz, 8 MB):
+// past it the oldest half goes, so that a run of days keeps its memory flat.
+constexpr size_t kMaxSamples = size_t(1) << 20;
+
+// Appends x; returns how many of the oldest samples it dropped to stay bounded.
+size_t record(std::vector<double>& v, double x) {
+  size_t dropped = 0;
+  if (v.size() == kMaxSamples) {
+    dropped = kMaxSamples / 2;
+    v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(dropped));
+  }
+  v.push_back(x);
+  return dropped;
+}
+
 double median(std::vector<double> v) {
   if (v.empty())
     return 0.0;
@@ -246,7 +261,8 @@ AppResult runApp(const AppOptions& o) {
   bool tplDirty = true, shownDown = false;
   size_t next = 0;
   const double scriptEnd = o.script.empty() ? 0.0 : o.script.back().t + scene::kPopupSeconds + 0.3;
-  std::vector<double> intervals, draws;
+  std::vector<double> intervals, draws; // bounded (record)
+  size_t intervalsDropped = 0;
   std::vector<uint8_t> bottomUp;
   std::vector<uint32_t> frame, tplPicture;
   const Clock::time_point start = Clock::now();
@@ -343,7 +359,7 @@ AppResult runApp(const AppOptions& o) {
 
     const Clock::time_point t0 = Clock::now();
     const raster::Framebuffer& fb = live.render();
-    draws.push_back(secondsSince(t0) * 1e3);
+    record(draws, secondsSince(t0) * 1e3);
     topDown(fb, bottomUp, frame);
     if (showOverlay || showKeys) {
       std::vector<std::string> lines;
@@ -372,8 +388,8 @@ AppResult runApp(const AppOptions& o) {
     }
     present(projector.w, frame, W, H);
     if (trackedAt) // from the datagram's arrival to the frame that shows it presented
-      latencies.push_back(
-          std::chrono::duration<double, std::milli>(Clock::now() - *trackedAt).count());
+      record(latencies,
+             std::chrono::duration<double, std::milli>(Clock::now() - *trackedAt).count());
     // The template window only when the pen or the window changed (it is a still picture):
     // the whole of it after a window event, else the pen mark's old and new places alone.
     if (tplDirty || penMm != shownPen || mouseDown != shownDown) {
@@ -419,7 +435,7 @@ AppResult runApp(const AppOptions& o) {
 
     const double end = secondsSince(start);
     if (result.counts.frames > 0)
-      intervals.push_back((end - lastFrame) * 1e3);
+      intervalsDropped += record(intervals, (end - lastFrame) * 1e3);
     lastFrame = end;
     if (++result.counts.frames >= kWarmUpFrames && end >= kWarmUpSeconds &&
         result.counts.rssKbWarm == 0)
@@ -437,8 +453,10 @@ AppResult runApp(const AppOptions& o) {
     result.counts.trackerDropped = tracker->dropped();
     result.counts.trackerLatencyMsMedian = median(latencies);
   }
-  if (intervals.size() > kWarmUpFrames) {
-    std::vector<double> warm(intervals.begin() + kWarmUpFrames, intervals.end());
+  const size_t warmUp = kWarmUpFrames > intervalsDropped ? kWarmUpFrames - intervalsDropped : 0;
+  if (intervals.size() > warmUp) {
+    std::vector<double> warm(intervals.begin() + static_cast<std::ptrdiff_t>(warmUp),
+                             intervals.end());
     std::sort(warm.begin(), warm.end());
     result.counts.msMax = warm.back();
     result.counts.msP99 = warm[std::min(warm.size() - 1, warm.size() * 99 / 100)];

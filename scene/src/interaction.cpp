@@ -292,8 +292,7 @@ double iconDistance(const TemplateIcon& icon, glm::dvec2 p) {
   case IconKind::Peel:
   case IconKind::Lateral:
     return distanceToSegment(icon.start, icon.end, p);
-  case IconKind::Turntable:
-    return std::max(0.0, glm::length(p - icon.centre) - icon.radiusMm);
+  case IconKind::Turntable: // outside the dial (its capture distance applies), or the circles
   case IconKind::Viewpoint:
   case IconKind::Popup:
     return std::max(0.0, glm::length(p - icon.centre) - icon.radiusMm);
