@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <unistd.h>
 
 #include <projection/errors.h>
+#include <projection/input.h>
 #include <raster/resolve.h>
 #include <scene/image_io.h>
 
@@ -229,13 +231,27 @@ AppResult runApp(const AppOptions& o) {
     tracker.emplace(o.trackerPort);
   }
   std::vector<double> latencies;
-  const int W = live.frame().width, H = live.frame().height;
+  // Each eye's image is w x h; the projector window's picture W x H (stereo: composed).
+  const bool stereo = o.stereo != Stereo::None, twoWindows = o.stereo == Stereo::TwoWindows;
+  const int w = live.frame().width, h = live.frame().height;
+  const auto [W, H] = stereoSize(o.stereo, w, h);
   const uint32_t projectorFlags = o.fullscreen ? uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u;
-  Window projector(SDL_CreateWindow(
-      "rtb installation: projector", int(SDL_WINDOWPOS_CENTERED_DISPLAY(o.display)),
-      int(SDL_WINDOWPOS_CENTERED_DISPLAY(o.display)), W, H, projectorFlags | SDL_WINDOW_RESIZABLE));
-  if (!projector.w)
-    sdlFail("cannot open the projector window");
+  auto projectorWindow = [&](const char* title, int display) {
+    SDL_Window* win = SDL_CreateWindow(title, int(SDL_WINDOWPOS_CENTERED_DISPLAY(display)),
+                                       int(SDL_WINDOWPOS_CENTERED_DISPLAY(display)), W, H,
+                                       projectorFlags | SDL_WINDOW_RESIZABLE);
+    if (!win)
+      sdlFail(fmt::format("cannot open the window {}", projection::quote(title)));
+    return win;
+  };
+  Window projector(projectorWindow(twoWindows ? "rtb installation: projector, left eye"
+                                              : "rtb installation: projector",
+                                   o.display));
+  // The right eye's projector on the next display where there is one (a dual-piped pair).
+  std::optional<Window> rightProjector;
+  if (twoWindows)
+    rightProjector.emplace(projectorWindow("rtb installation: projector, right eye",
+                                           o.display + 1 < displays ? o.display + 1 : o.display));
   // The template at its scale; the sheet's picture redrawn when the window's size changes.
   const glm::dvec2 sheetMm = live.sheet().sizeMm;
   const figures::TableOnMap table = figures::tableOf(live.site().viewing);
@@ -263,8 +279,13 @@ AppResult runApp(const AppOptions& o) {
   const double scriptEnd = o.script.empty() ? 0.0 : o.script.back().t + scene::kPopupSeconds + 0.3;
   std::vector<double> intervals, draws; // bounded (record)
   size_t intervalsDropped = 0;
-  std::vector<uint8_t> bottomUp;
-  std::vector<uint32_t> frame, tplPicture;
+  // Each eye's frame (mono: [0]): bottom-up as resolved, top-down, and with the overlay; the
+  // projector window's picture (picture: what it showed last).
+  std::array<std::vector<uint8_t>, 2> bottomUp;
+  std::array<std::vector<uint32_t>, 2> raw, withOverlay;
+  std::array<const std::vector<uint32_t>*, 2> shown{&raw[0], &raw[1]};
+  std::vector<uint32_t> composed, tplPicture;
+  const std::vector<uint32_t>* picture = &composed;
   const Clock::time_point start = Clock::now();
   double last = 0.0, lastFrame = 0.0;
   int shot = 0;
@@ -306,13 +327,24 @@ AppResult runApp(const AppOptions& o) {
         case SDLK_f: {
           const bool full = SDL_GetWindowFlags(projector.w) & SDL_WINDOW_FULLSCREEN_DESKTOP;
           SDL_SetWindowFullscreen(projector.w, full ? 0u : uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP));
+          if (rightProjector)
+            SDL_SetWindowFullscreen(rightProjector->w,
+                                    full ? 0u : uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP));
           break;
         }
         case SDLK_s: {
+          if (picture->empty())
+            break; // no frame shown yet
           const std::string path = fmt::format("{}/installation-{:04d}.png", o.screenshots, ++shot);
+          const std::string right =
+              fmt::format("{}/installation-{:04d}-right.png", o.screenshots, shot);
           try {
-            scene::writeRgba8(path, W, H, bottomUpBytes(frame, W, H)); // as shown
+            scene::writeRgba8(path, W, H, bottomUpBytes(*picture, W, H)); // as shown
             result.screenshots.push_back(path);
+            if (twoWindows) {
+              scene::writeRgba8(right, w, h, bottomUpBytes(*shown[1], w, h));
+              result.screenshots.push_back(right);
+            }
           } catch (const std::exception& err) {
             fmt::print(stderr, "rtb installation: screenshot: {}\n", err.what());
           }
@@ -357,10 +389,15 @@ AppResult runApp(const AppOptions& o) {
     live.advance(now - last);
     last = now;
 
-    const Clock::time_point t0 = Clock::now();
-    const raster::Framebuffer& fb = live.render();
-    record(draws, secondsSince(t0) * 1e3);
-    topDown(fb, bottomUp, frame);
+    double drawMs = 0.0;
+    for (int k = 0; k < (stereo ? 2 : 1); ++k) {
+      const Clock::time_point t0 = Clock::now();
+      const raster::Framebuffer& fb = stereo ? live.renderEye(k) : live.render();
+      drawMs += secondsSince(t0) * 1e3;
+      topDown(fb, bottomUp[size_t(k)], raw[size_t(k)]);
+      shown[size_t(k)] = &raw[size_t(k)];
+    }
+    record(draws, drawMs);
     if (showOverlay || showKeys) {
       std::vector<std::string> lines;
       if (showOverlay) {
@@ -375,6 +412,9 @@ AppResult runApp(const AppOptions& o) {
         const glm::dvec3 eye = live.state().eye;
         lines.push_back(fmt::format("eye ({:.2f}, {:.2f}, {:.2f}) m, keystone {}", eye.x, eye.y,
                                     eye.z, projection::toString(live.site().keystone)));
+        if (stereo)
+          lines.push_back(fmt::format("stereo {}, the eyes {:.0f} mm apart", toString(o.stereo),
+                                      live.site().eyeSeparation * 1e3));
         lines.push_back("h: keys");
       }
       if (showKeys) {
@@ -384,9 +424,22 @@ AppResult runApp(const AppOptions& o) {
           lines.push_back(keys.substr(a, b - a));
         }
       }
-      overlay(frame, W, H, lines);
+      // On each eye's image alike, so that it fuses at the screen's depth.
+      for (int k = 0; k < (stereo ? 2 : 1); ++k) {
+        withOverlay[size_t(k)] = raw[size_t(k)];
+        overlay(withOverlay[size_t(k)], w, h, lines);
+        shown[size_t(k)] = &withOverlay[size_t(k)];
+      }
     }
-    present(projector.w, frame, W, H);
+    if (stereo && !twoWindows) {
+      composeStereo(o.stereo, *shown[0], *shown[1], w, h, composed);
+      picture = &composed;
+    } else {
+      picture = shown[0];
+    }
+    present(projector.w, *picture, W, H);
+    if (rightProjector)
+      present(rightProjector->w, *shown[1], w, h);
     if (trackedAt) // from the datagram's arrival to the frame that shows it presented
       record(latencies,
              std::chrono::duration<double, std::milli>(Clock::now() - *trackedAt).count());
@@ -462,11 +515,25 @@ AppResult runApp(const AppOptions& o) {
     result.counts.msP99 = warm[std::min(warm.size() - 1, warm.size() * 99 / 100)];
   }
   result.counts.drawMsMedian = median(draws);
+  result.counts.stereo = o.stereo;
   result.stateJson = stateJson(live, result.counts);
   result.width = W;
   result.height = H;
-  result.frameRgba = bottomUp; // the last frame, without the overlay
-  result.shownRgba = bottomUpBytes(frame, W, H);
+  if (stereo && !twoWindows) { // the last frame, without the overlay
+    std::vector<uint32_t> plain;
+    composeStereo(o.stereo, raw[0], raw[1], w, h, plain);
+    result.frameRgba = bottomUpBytes(plain, W, H);
+  } else {
+    result.frameRgba = bottomUp[0];
+  }
+  result.shownRgba = bottomUpBytes(*picture, W, H);
+  if (stereo) {
+    result.eyeWidth = w;
+    result.eyeHeight = h;
+    result.eyeRgba = bottomUp;
+  }
+  if (twoWindows)
+    result.rightShownRgba = bottomUpBytes(*shown[1], w, h);
   result.templateWidth = sheet.width;
   result.templateHeight = sheet.height;
   result.templateRgba = bottomUpBytes(tplPicture, sheet.width, sheet.height);

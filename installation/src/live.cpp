@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 
 #include <installation/live.h>
 #include <nlohmann/json.hpp>
@@ -32,7 +33,8 @@ Live::Live(const LiveOptions& o)
     : options_(o), scene_(loadSceneOf(o)), site_(loadSiteOf(o, scene_)),
       sheet_(o.templateFile.empty() ? scene::defaultTemplate()
                                     : scene::loadTemplate(o.templateFile)),
-      particles_(o.particles, o.seed), rasterizer_(o.raster), fb_(1, 1) {
+      particles_(o.particles, o.seed), rasterizer_(o.raster),
+      fb_(1, 1), eyeFb_{raster::Framebuffer(1, 1), raster::Framebuffer(1, 1)} {
   frame_ = scene::describeFrame(scene_, site_, o.width, o.height);
   if (scene_.targetFps > 0 && scene::outerLayerTriangles(frame_) > 0)
     scene::adaptOuterLayer(frame_, scene_.targetFps, o.raster);
@@ -122,26 +124,112 @@ void Live::reset() {
   scene::applyPose(frame_, scene_, state_.pose);
 }
 
-const raster::Framebuffer& Live::render(raster::FrameStats* stats) {
-  std::vector<raster::DrawCall> draws = scene::drawCalls(frame_);
-  particles_.quads(frame_.site.viewing.VP, quadPositions_, quadColours_, quadIndices_);
+raster::FrameStats Live::draw(const scene::FrameSpec& frame, raster::Framebuffer& fb) {
+  std::vector<raster::DrawCall> draws = scene::drawCalls(frame);
+  particles_.quads(frame.site.viewing.VP, quadPositions_, quadColours_, quadIndices_);
   if (!quadIndices_.empty()) {
     raster::DrawCall d;
     d.positions = quadPositions_;
     d.colors = quadColours_;
     d.indices = quadIndices_;
-    d.clipFromObject = frame_.site.clipFromWorld; // the particles live in the world frame
-    d.eyeFromObject = frame_.site.viewing.viewFromWorld;
+    d.clipFromObject = frame.site.clipFromWorld; // the particles live in the world frame
+    d.eyeFromObject = frame.site.viewing.viewFromWorld;
     d.state.shading = raster::Shading::Gouraud;
     d.state.blend = options_.particles.blend;
     d.state.depthWrite = false;
-    d.primitiveBase = frame_.primitives();
+    d.primitiveBase = frame.primitives();
     draws.push_back(d);
   }
-  const raster::FrameStats s = rasterizer_.draw(fb_, draws, raster::ClearValues{});
+  if (fb.width() != frame.width || fb.height() != frame.height)
+    fb = raster::Framebuffer(frame.width, frame.height);
+  return rasterizer_.draw(fb, draws, raster::ClearValues{});
+}
+
+const raster::Framebuffer& Live::render(raster::FrameStats* stats) {
+  const raster::FrameStats s = draw(frame_, fb_);
   if (stats)
     *stats = s;
   return fb_;
+}
+
+const raster::Framebuffer& Live::renderEye(int eye, raster::FrameStats* stats) {
+  if (eye != 0 && eye != 1)
+    throw std::invalid_argument("installation::Live::renderEye: eye is 0 (left) or 1 (right)");
+  projection::Site s = frame_.site.site; // with the current eye
+  s.viewing.eye = projection::stereoEyes(s)[static_cast<size_t>(eye)];
+  std::optional<scene::FrameSpec> eyeFrame;
+  try {
+    eyeFrame = scene::withSite(frame_, s);
+  } catch (const std::exception&) {
+    ++stereoEyesRefused_;
+  }
+  raster::Framebuffer& fb = eyeFb_[static_cast<size_t>(eye)];
+  const raster::FrameStats st = draw(eyeFrame ? *eyeFrame : frame_, fb);
+  if (stats)
+    *stats = st;
+  return fb;
+}
+
+std::string_view toString(Stereo s) {
+  switch (s) {
+  case Stereo::None:
+    return "none";
+  case Stereo::SideBySide:
+    return "side-by-side";
+  case Stereo::TopBottom:
+    return "top-bottom";
+  case Stereo::Anaglyph:
+    return "anaglyph";
+  case Stereo::TwoWindows:
+    return "two-windows";
+  }
+  return "none";
+}
+
+std::optional<Stereo> parseStereo(std::string_view name) {
+  for (Stereo s : {Stereo::SideBySide, Stereo::TopBottom, Stereo::Anaglyph, Stereo::TwoWindows})
+    if (name == toString(s))
+      return s;
+  return std::nullopt;
+}
+
+std::array<int, 2> stereoSize(Stereo mode, int w, int h) {
+  switch (mode) {
+  case Stereo::SideBySide:
+    return {2 * w, h};
+  case Stereo::TopBottom:
+    return {w, 2 * h};
+  default:
+    return {w, h};
+  }
+}
+
+void composeStereo(Stereo mode, const std::vector<uint32_t>& left,
+                   const std::vector<uint32_t>& right, int w, int h, std::vector<uint32_t>& out) {
+  const size_t n = size_t(w) * size_t(h);
+  if (left.size() != n || right.size() != n)
+    throw std::invalid_argument("installation::composeStereo: an eye's image is not w x h");
+  const auto [W, H] = stereoSize(mode, w, h);
+  out.resize(size_t(W) * size_t(H));
+  switch (mode) {
+  case Stereo::SideBySide:
+    for (int y = 0; y < h; ++y) {
+      std::copy_n(&left[size_t(y) * w], w, &out[size_t(y) * W]);
+      std::copy_n(&right[size_t(y) * w], w, &out[size_t(y) * W + w]);
+    }
+    break;
+  case Stereo::TopBottom:
+    std::copy(left.begin(), left.end(), out.begin());
+    std::copy(right.begin(), right.end(), out.begin() + static_cast<std::ptrdiff_t>(n));
+    break;
+  case Stereo::Anaglyph: // RGBA8 packed little-endian: red the low byte
+    for (size_t i = 0; i < n; ++i)
+      out[i] = (left[i] & 0x000000FFu) | (right[i] & 0x00FFFF00u) | 0xFF000000u;
+    break;
+  default:
+    std::copy(left.begin(), left.end(), out.begin());
+    break;
+  }
 }
 
 std::string stateJson(const Live& live, const RunCounts& counts) {
@@ -174,6 +262,10 @@ std::string stateJson(const Live& live, const RunCounts& counts) {
     j["tracker"] = {{"received", counts.trackerReceived},
                     {"dropped", counts.trackerDropped},
                     {"latency_ms_median", counts.trackerLatencyMsMedian}};
+  if (counts.stereo != Stereo::None)
+    j["stereo"] = {{"mode", std::string(toString(counts.stereo))},
+                   {"eye_separation", live.site().eyeSeparation},
+                   {"eyes_refused", live.stereoEyesRefused()}};
   if (live.lod())
     j["linen_triangles"] = scene::outerLayerTriangles(live.frame());
   return j.dump(2) + "\n";

@@ -6,6 +6,7 @@
 
 #include <arpa/inet.h>
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <installation/live.h>
 #include <installation/script.h>
 #include <installation/tracker.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include <projection/errors.h>
+#include <projection/site.h>
 #include <scene/instance.h>
 
 #include "test_util.h"
@@ -105,6 +107,65 @@ TEST_CASE(
   REQUIRE(low.eyesRefused() == 1);
   REQUIRE(low.state().eye == eye);
   REQUIRE(low.frame().site.clipFromWorld == clip);
+}
+
+TEST_CASE("stereo: each eye's frame is the frame of a site with that eye, particles facing it",
+          "[installation][stereo]") {
+  // The same stroke in three lives: one drawing both eyes, and one with each eye as its site's.
+  const projection::Site site = projection::defaultSite();
+  const std::array<glm::dvec3, 2> eyes = projection::stereoEyes(site);
+  REQUIRE(glm::distance(eyes[0], eyes[1]) == Approx(site.eyeSeparation));
+  testutil::Scratch dir;
+  std::string text(projection::defaultSiteText());
+  const std::string eyeLine = "eye = [0.8, -2.5, 3.3]";
+  const size_t at = text.find(eyeLine);
+  REQUIRE(at != std::string::npos);
+  Live both(small());
+  const scene::TemplateIcon& linen = *both.sheet().find("linen");
+  const scene::PenSample stroke{0.0, linen.start + 0.2 * (linen.end - linen.start), true};
+  both.pen(stroke);
+  both.advance(0.3);
+  REQUIRE(both.particles().size() > 0);
+  for (int k = 0; k < 2; ++k) {
+    const glm::dvec3 e = eyes[size_t(k)];
+    LiveOptions o = small();
+    o.siteFile = dir.write(
+        fmt::format("eye{}.toml", k),
+        std::string(text).replace(at, eyeLine.size(),
+                                  fmt::format("eye = [{:.17g}, {:.17g}, {:.17g}]", e.x, e.y, e.z)));
+    Live one(o);
+    one.pen(stroke);
+    one.advance(0.3);
+    INFO("eye " << k);
+    REQUIRE(differing(both.renderEye(k), one.render()) == 0);
+  }
+  REQUIRE(differing(both.renderEye(0), both.renderEye(1)) > 100); // the eyes do differ
+  REQUIRE(both.stereoEyesRefused() == 0);
+  REQUIRE_THROWS_AS(both.renderEye(2), std::invalid_argument);
+}
+
+TEST_CASE("stereo pictures: side by side, top and bottom, anaglyph", "[installation][stereo]") {
+  // 2 x 1 images, RGBA8 packed (red the low byte).
+  const std::vector<uint32_t> l = {0xFF030201u, 0xFF060504u}, r = {0xFF0C0B0Au, 0xFF0F0E0Du};
+  std::vector<uint32_t> out;
+  REQUIRE(stereoSize(Stereo::SideBySide, 2, 1) == std::array<int, 2>{4, 1});
+  composeStereo(Stereo::SideBySide, l, r, 2, 1, out);
+  REQUIRE(out == std::vector<uint32_t>{l[0], l[1], r[0], r[1]});
+  REQUIRE(stereoSize(Stereo::TopBottom, 2, 1) == std::array<int, 2>{2, 2});
+  composeStereo(Stereo::TopBottom, l, r, 2, 1, out); // rows top-down: the left eye on top
+  REQUIRE(out == std::vector<uint32_t>{l[0], l[1], r[0], r[1]});
+  composeStereo(Stereo::TopBottom, {l[0], l[1]}, {r[0], r[1]}, 1, 2, out);
+  REQUIRE(out == std::vector<uint32_t>{l[0], l[1], r[0], r[1]});
+  composeStereo(Stereo::SideBySide, {l[0], l[1]}, {r[0], r[1]}, 1, 2, out);
+  REQUIRE(out == std::vector<uint32_t>{l[0], r[0], l[1], r[1]});
+  REQUIRE(stereoSize(Stereo::Anaglyph, 2, 1) == std::array<int, 2>{2, 1});
+  composeStereo(Stereo::Anaglyph, l, r, 2, 1, out); // red from the left, green, blue the right
+  REQUIRE(out == std::vector<uint32_t>{0xFF0C0B01u, 0xFF0F0E04u});
+  REQUIRE_THROWS_AS(composeStereo(Stereo::Anaglyph, l, {r[0]}, 2, 1, out), std::invalid_argument);
+  for (Stereo m : {Stereo::SideBySide, Stereo::TopBottom, Stereo::Anaglyph, Stereo::TwoWindows})
+    REQUIRE(parseStereo(toString(m)) == m);
+  REQUIRE_FALSE(parseStereo("sidebyside"));
+  REQUIRE_FALSE(parseStereo("none"));
 }
 
 TEST_CASE("scripts: JSON lines of pen samples, every bad line naming the file, line and field",

@@ -3,6 +3,7 @@
 // and bad input refused before any window opens.
 #include <atomic>
 #include <bit>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <thread>
@@ -37,7 +38,84 @@ std::string sample(double t, glm::dvec2 mm, bool down) {
                      down ? "true" : "false");
 }
 
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba; // rows top-down, as the file has them
+  uint32_t at(int x, int y) const {
+    uint32_t p;
+    std::memcpy(&p, &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4], 4);
+    return p;
+  }
+};
+
+Image readPng(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  REQUIRE(in);
+  Image im{in->spec().width, in->spec().height, {}};
+  REQUIRE(in->spec().nchannels == 4);
+  im.rgba.resize(size_t(im.width) * size_t(im.height) * 4);
+  REQUIRE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, im.rgba.data()));
+  return im;
+}
+
 } // namespace
+
+TEST_CASE("rtb installation --stereo: each eye's image that of rtb render --stereo, side by "
+          "side, top and bottom, red-cyan or in two windows",
+          "[tools][installation][stereo]") {
+  Scratch s;
+  const testutil::Run ref =
+      rtb("render --stereo --size 96x72 --out \"" + (s.dir / "render").string() + "\"");
+  INFO(ref.err);
+  REQUIRE(ref.exitCode == 0);
+  const Image left = readPng(s.dir / "render" / "color_left.png"),
+              right = readPng(s.dir / "render" / "color_right.png");
+  REQUIRE(left.rgba != right.rgba);
+  const int w = left.width, h = left.height;
+  for (const std::string mode : {"side-by-side", "top-bottom", "anaglyph", "two-windows"}) {
+    INFO(mode);
+    const fs::path out = s.dir / mode;
+    const testutil::Run r = rtb("installation --size 96x72 --frames 2 --no-overlay --stereo " +
+                                    mode + " --dump \"" + out.string() + "\"",
+                                kOffscreen);
+    INFO(r.err);
+    REQUIRE(r.exitCode == 0);
+    REQUIRE(slurp(out / "frame_left.png") == slurp(s.dir / "render" / "color_left.png"));
+    REQUIRE(slurp(out / "frame_right.png") == slurp(s.dir / "render" / "color_right.png"));
+    const nlohmann::json j = nlohmann::json::parse(slurp(out / "state.json"));
+    REQUIRE(j.at("stereo").at("mode") == mode);
+    REQUIRE(j.at("stereo").at("eyes_refused") == 0);
+    const Image f = readPng(out / "frame.png");
+    const Image shown = readPng(out / "projector.png"); // no overlay: the same picture
+    REQUIRE(shown.rgba == f.rgba);
+    size_t wrong = 0;
+    if (mode == "side-by-side") {
+      REQUIRE((f.width == 2 * w && f.height == h));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          wrong += (f.at(x, y) != left.at(x, y)) + (f.at(w + x, y) != right.at(x, y));
+    } else if (mode == "top-bottom") {
+      REQUIRE((f.width == w && f.height == 2 * h));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          wrong += (f.at(x, y) != left.at(x, y)) + (f.at(x, h + y) != right.at(x, y));
+    } else if (mode == "anaglyph") {
+      REQUIRE((f.width == w && f.height == h));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          wrong +=
+              f.at(x, y) != ((left.at(x, y) & 0xFFu) | (right.at(x, y) & 0xFFFF00u) | 0xFF000000u);
+    } else {
+      REQUIRE(f.rgba == left.rgba); // the left window
+      REQUIRE(readPng(out / "projector_right.png").rgba == right.rgba);
+    }
+    REQUIRE(wrong == 0);
+  }
+  const testutil::Run bad = rtb("installation --frames 1 --stereo sbs", kOffscreen);
+  REQUIRE(bad.exitCode == 2);
+  REQUIRE(bad.err.find("--stereo: sbs not in") != std::string::npos);
+  REQUIRE(std::count(bad.err.begin(), bad.err.end(), '\n') == 1);
+}
 
 TEST_CASE("rtb installation runs a scripted session through every icon and dumps its state",
           "[tools][installation]") {

@@ -32,6 +32,13 @@ std::string runInstallation(InstallationRequest r) {
     scene::writeRgba8(out.temp("projector.png"), res.width, res.height, res.shownRgba);
     scene::writeRgba8(out.temp("template.png"), res.templateWidth, res.templateHeight,
                       res.templateRgba);
+    if (r.app.stereo != installation::Stereo::None) {
+      scene::writeRgba8(out.temp("frame_left.png"), res.eyeWidth, res.eyeHeight, res.eyeRgba[0]);
+      scene::writeRgba8(out.temp("frame_right.png"), res.eyeWidth, res.eyeHeight, res.eyeRgba[1]);
+    }
+    if (r.app.stereo == installation::Stereo::TwoWindows)
+      scene::writeRgba8(out.temp("projector_right.png"), res.eyeWidth, res.eyeHeight,
+                        res.rightShownRgba);
     out.commit();
   }
   return fmt::format("rtb installation: {} frames, median {:.2f} ms a frame ({:.1f} Hz), draw "

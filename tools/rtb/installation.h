@@ -11,7 +11,8 @@ namespace rtb {
 struct InstallationRequest {
   installation::AppOptions app;
   std::string script; // JSON lines (installation/script.h); empty: none
-  std::string dump;   // directory for state.json, frame.png, template.png; empty: none
+  std::string dump;   // directory for state.json, frame.png, template.png (stereo: each eye's
+                      // frame_left.png, frame_right.png); empty: none
 };
 
 // Runs it and returns the line to print. Throws projection::InputError for bad input

@@ -452,7 +452,7 @@ Command addTemplate(CLI::App& app) {
 Command addInstallation(CLI::App& app) {
   struct State {
     rtb::InstallationRequest request;
-    std::string size, isa = "best", tracker;
+    std::string size, isa = "best", tracker, stereo;
     bool noOverlay = false;
   };
   auto st = std::make_shared<State>();
@@ -480,7 +480,8 @@ Command addInstallation(CLI::App& app) {
       ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--dump", st->request.dump,
                   "At the end write state.json, frame.png (the rasteriser's), projector.png and "
-                  "template.png (the windows as shown) into this directory");
+                  "template.png (the windows as shown) into this directory; with --stereo also "
+                  "frame_left.png and frame_right.png (two-windows: projector_right.png)");
   cmd->add_flag("--fullscreen", a.fullscreen, "The projector window fullscreen");
   cmd->add_option("--display", a.display, "The projector's display (default 0)");
   cmd->add_flag("--no-overlay", st->noOverlay, "Start without the frame-time overlay");
@@ -490,6 +491,11 @@ Command addInstallation(CLI::App& app) {
   cmd->add_option("--tracker", st->tracker,
                   "udp:PORT: the eye from a head tracker speaking OpenTrack's UDP protocol, "
                   "mapped by the site's [tracker] table");
+  cmd->add_option("--stereo", st->stereo,
+                  "side-by-side | top-bottom | anaglyph | two-windows: each eye's image "
+                  "(viewer.eye_separation apart, through the same keystone) side by side, top "
+                  "and bottom, red-cyan, or in two windows")
+      ->check(CLI::IsMember({"side-by-side", "top-bottom", "anaglyph", "two-windows"}));
   cmd->footer("Keys:\n" + installation::keyHelp());
   return {cmd, [st] {
             installation::AppOptions& o = st->request.app;
@@ -500,6 +506,8 @@ Command addInstallation(CLI::App& app) {
                                            raster::toString(o.live.raster.isa)));
             if (!st->size.empty())
               parseSize(st->size, o.live.width, o.live.height);
+            if (!st->stereo.empty())
+              o.stereo = installation::parseStereo(st->stereo).value();
             if (!st->tracker.empty()) {
               const std::string_view t = st->tracker;
               int port = 0;

@@ -4,6 +4,7 @@
 // offscreen driver (SDL_VIDEODRIVER=offscreen).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,14 +27,22 @@ struct AppOptions {
   double templatePxPerMm = 3.0;  // the template window's size
   std::string screenshots = "."; // where the screenshot key writes
   int trackerPort = 0;           // > 0: head tracking from OpenTrack datagrams on this UDP port
+  // Stereo: each eye's image side by side, top and bottom or as an anaglyph in the projector
+  // window, or the right eye's in a second window (on the display after --display, if any).
+  Stereo stereo = Stereo::None;
 };
 
 struct AppResult {
   RunCounts counts;
   std::string stateJson;
   int width = 0, height = 0;
-  std::vector<uint8_t> frameRgba; // the last projector frame, rows bottom-up
+  std::vector<uint8_t> frameRgba; // the last projector frame, rows bottom-up (stereo: composed)
   std::vector<uint8_t> shownRgba; // ... as the window showed it (the overlay on it)
+  // Stereo: each eye's last frame (left, right; eyeWidth x eyeHeight, rows bottom-up), and
+  // with two windows the right window's picture as shown.
+  int eyeWidth = 0, eyeHeight = 0;
+  std::array<std::vector<uint8_t>, 2> eyeRgba;
+  std::vector<uint8_t> rightShownRgba;
   int templateWidth = 0, templateHeight = 0;
   std::vector<uint8_t> templateRgba; // the template window's last picture, rows bottom-up
   std::vector<std::string> screenshots;

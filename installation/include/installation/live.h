@@ -4,6 +4,7 @@
 // alike: pen samples in, time passing, frames out.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -19,6 +20,22 @@
 #include <scene/scene_file.h>
 
 namespace installation {
+
+// The installation's stereo output (docs/installation.md): none, or each eye's image
+// (projection::stereoEyes) side by side (the left eye left, 2W x H), top and bottom (the left
+// eye on top, W x 2H), as a red-cyan anaglyph (red from the left eye, green and blue from the
+// right, W x H), or in two windows of W x H.
+enum class Stereo { None, SideBySide, TopBottom, Anaglyph, TwoWindows };
+std::string_view toString(Stereo s);
+// "side-by-side", "top-bottom", "anaglyph", "two-windows"; nullopt for anything else.
+std::optional<Stereo> parseStereo(std::string_view name);
+
+// The size of the stereo picture of two eyes' images of w x h (two-windows: one window's).
+std::array<int, 2> stereoSize(Stereo mode, int w, int h);
+// The two eyes' images (packed RGBA8, rows top-down, w x h each) as one picture of
+// stereoSize (two-windows, none: the left).
+void composeStereo(Stereo mode, const std::vector<uint32_t>& left,
+                   const std::vector<uint32_t>& right, int w, int h, std::vector<uint32_t>& out);
 
 struct LiveOptions {
   std::string sceneFile;     // empty: the built-in default scene
@@ -64,11 +81,18 @@ public:
 
   // Draws the frame into the framebuffer (the projector image, pre-warped) and returns it.
   const raster::Framebuffer& render(raster::FrameStats* stats = nullptr);
+  // Draws one eye of the stereo pair (0 left, 1 right) into that eye's framebuffer: the
+  // current eye moved by projection::stereoEyes, its frustum through the same projector's
+  // keystone, the particles facing that eye. An eye the site cannot project for (the current
+  // one at the window's edge) is drawn from the current eye and counted (stereoEyesRefused).
+  const raster::Framebuffer& renderEye(int eye, raster::FrameStats* stats = nullptr);
+  int stereoEyesRefused() const { return stereoEyesRefused_; }
 
 private:
   void burst(scene::PhantomObject object, const glm::dvec4& plane, const glm::dvec3& awayBody,
              double moved);
   bool setEye(const glm::dvec3& eye);
+  raster::FrameStats draw(const scene::FrameSpec& frame, raster::Framebuffer& fb);
 
   LiveOptions options_;
   scene::Scene scene_;
@@ -80,10 +104,12 @@ private:
   scene::ParticleSystem particles_;
   raster::Rasterizer rasterizer_;
   raster::Framebuffer fb_;
+  std::array<raster::Framebuffer, 2> eyeFb_;
   std::vector<glm::vec3> quadPositions_;
   std::vector<glm::vec4> quadColours_;
   std::vector<uint32_t> quadIndices_;
   int eyesRefused_ = 0;
+  int stereoEyesRefused_ = 0;
 };
 
 // The state as state.json gives it (docs/installation.md), with the run's counts.
@@ -99,6 +125,7 @@ struct RunCounts {
   bool tracker = false;
   uint64_t trackerReceived = 0, trackerDropped = 0;
   double trackerLatencyMsMedian = 0;
+  Stereo stereo = Stereo::None;
 };
 inline constexpr uint64_t kWarmUpFrames = 100;
 inline constexpr double kWarmUpSeconds = 2.0;
