@@ -13,6 +13,7 @@
 #include <figures/template_sheet.h>
 #include <fmt/format.h>
 #include <installation/app.h>
+#include <installation/script.h>
 #include <installation/tracker.h>
 #include <unistd.h>
 
@@ -231,6 +232,12 @@ AppResult runApp(const AppOptions& o) {
     tracker.emplace(o.trackerPort);
   }
   std::vector<double> latencies;
+  std::optional<RandomStrokes> soak;
+  scene::PenSample pendingSoak;
+  if (o.soak) {
+    soak.emplace(live.sheet(), *o.soak);
+    pendingSoak = soak->next();
+  }
   // Each eye's image is w x h; the projector window's picture W x H (stereo: composed).
   const bool stereo = o.stereo != Stereo::None, twoWindows = o.stereo == Stereo::TwoWindows;
   const int w = live.frame().width, h = live.frame().height;
@@ -379,6 +386,13 @@ AppResult runApp(const AppOptions& o) {
       mouseDown = o.script[next].down;
       live.pen(o.script[next++]);
     }
+    // A soak's random strokes that are due, through the same path.
+    while (soak && pendingSoak.t <= now) {
+      penMm = pendingSoak.mm;
+      mouseDown = pendingSoak.down;
+      live.pen(pendingSoak);
+      pendingSoak = soak->next();
+    }
     // The tracker's newest position, if one came: the eye for this frame.
     std::optional<Clock::time_point> trackedAt;
     if (tracker)
@@ -513,6 +527,8 @@ AppResult runApp(const AppOptions& o) {
     std::sort(warm.begin(), warm.end());
     result.counts.msMax = warm.back();
     result.counts.msP99 = warm[std::min(warm.size() - 1, warm.size() * 99 / 100)];
+    result.counts.over3xMedian = static_cast<uint64_t>(
+        warm.end() - std::upper_bound(warm.begin(), warm.end(), 3.0 * result.counts.msMedian));
   }
   result.counts.drawMsMedian = median(draws);
   result.counts.stereo = o.stereo;

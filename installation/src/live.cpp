@@ -255,6 +255,7 @@ std::string stateJson(const Live& live, const RunCounts& counts) {
   j["draw_ms_median"] = counts.drawMsMedian;
   j["ms_p99"] = counts.msP99;
   j["ms_max"] = counts.msMax;
+  j["frames_over_3x_median"] = counts.over3xMedian;
   j["rss_kb_warm"] = counts.rssKbWarm;
   j["rss_kb_end"] = counts.rssKbEnd;
   j["eyes_refused"] = live.eyesRefused();

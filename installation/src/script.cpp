@@ -1,4 +1,5 @@
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <installation/script.h>
@@ -62,6 +63,43 @@ std::vector<scene::PenSample> parseScript(std::string_view text, const std::stri
 
 std::vector<scene::PenSample> loadScript(const std::string& path) {
   return parseScript(projection::readInputFile(path, "script", kMaxScriptBytes), path);
+}
+
+RandomStrokes::RandomStrokes(const scene::DigitiserTemplate& sheet, uint64_t seed)
+    : sheet_(&sheet), rng_(seed) {
+  if (sheet.icons.empty())
+    throw std::invalid_argument("installation::RandomStrokes: the template has no icon");
+}
+
+double RandomStrokes::unit() {
+  return double(rng_() >> 11) * 0x1p-53; // the same on every standard library
+}
+
+scene::PenSample RandomStrokes::next() {
+  t_ += 0.004 + 0.02 * unit();
+  if (icon_ && left_ == 0) { // the pen lifted where the stroke's last sample was
+    icon_ = nullptr;
+    return {t_, last_, false};
+  }
+  if (!icon_) { // a new stroke
+    icon_ = &sheet_->icons[rng_() % sheet_->icons.size()];
+    left_ = 1 + int(rng_() % 12);
+  }
+  --left_;
+  const scene::TemplateIcon& ic = *icon_;
+  glm::dvec2 p;
+  if (rng_() % 10 == 0) {
+    const double x = unit(), y = unit();
+    p = glm::dvec2(x * (sheet_->sizeMm.x + 40.0) - 20.0, y * (sheet_->sizeMm.y + 40.0) - 20.0);
+  } else if (ic.kind == scene::IconKind::Peel || ic.kind == scene::IconKind::Lateral) {
+    const double along = unit(), dx = unit() - 0.5, dy = unit() - 0.5;
+    p = ic.start + along * (ic.end - ic.start) + glm::dvec2(dx, dy) * ic.captureMm;
+  } else {
+    const double dx = unit() - 0.5, dy = unit() - 0.5;
+    p = ic.centre + glm::dvec2(dx, dy) * 2.0 * ic.radiusMm;
+  }
+  last_ = p;
+  return {t_, p, true};
 }
 
 } // namespace installation

@@ -16,7 +16,7 @@ TileGrid makeTileGrid(int tileSize, int width, int height) {
 }
 
 void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid& grid, int tx0,
-                         int tx1, int ty0, int ty1, std::vector<std::vector<uint32_t>>& bins) {
+                         int tx1, int ty0, int ty1, ChunkBins& bins) {
   const int ts = grid.tileSize;
   for (int ty = ty0; ty <= ty1; ++ty)
     for (int tx = tx0; tx <= tx1; ++tx) {
@@ -30,8 +30,20 @@ void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid&
         rejected = int64_t(t.A[e]) * fx + int64_t(t.B[e]) * fy + t.K[e] < 0;
       }
       if (!rejected)
-        bins[static_cast<size_t>(ty) * grid.tilesX + tx].push_back(index);
+        bins.add(static_cast<size_t>(ty) * grid.tilesX + tx, index);
     }
+}
+
+void ChunkBins::sortByTile(size_t tiles) {
+  first.assign(tiles + 1, 0);
+  for (const uint64_t p : pairs)
+    ++first[(p >> 32) + 1];
+  for (size_t t = 0; t < tiles; ++t)
+    first[t + 1] += first[t];
+  cursor.assign(first.begin(), first.end() - 1);
+  items.resize(pairs.size());
+  for (const uint64_t p : pairs)
+    items[cursor[p >> 32]++] = static_cast<uint32_t>(p);
 }
 
 } // namespace raster::detail

@@ -68,11 +68,14 @@ struct Rasterizer::Impl {
   std::atomic<bool> busy{false}; // a draw() or clear() is running (asserted not to overlap)
   detail::Kernels kernel;
   std::vector<detail::TransformedVertices> vertices;
-  // Per chunk of submitted triangles, in order: the clipper's output, its setups, and
-  // bins[chunk][tile], indices into setupParts[chunk].
+  // Per chunk of submitted triangles, in order: the clipper's output, its setups, and its
+  // bins (indices into setupParts[chunk] by tile). The first activeChunks are this frame's; the
+  // vectors only grow, so that a frame with fewer chunks than the last frees nothing that
+  // the next would allocate again.
   std::vector<detail::ClipOutput> clipParts;
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
-  std::vector<std::vector<std::vector<uint32_t>>> bins;
+  std::vector<detail::ChunkBins> bins;
+  size_t activeChunks = 0;
 
   Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {}
 
@@ -158,7 +161,7 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
     m.transformVertices(draws, vp, stats); // object -> clip -> window, outcodes
     stats.ms.vertex = msSince(t0);
     t0 = Clock::now();
-    m.clipSetupBin(draws, vp, grid, stats); // -> set-up records in per-tile bins
+    m.clipSetupBin(draws, vp, grid, stats); // -> set-up records, binned by tile
     stats.ms.clipSetupBin = msSince(t0);
     t0 = Clock::now();
     m.rasterizeTiles(fb, draws, grid, clear, stats); // -> pixels
@@ -201,7 +204,7 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
 // Clip, setup and bin, chunk by chunk of the submitted triangles, in one task each: the
 // clipper's output goes straight to setup while it is in the core's cache, and each
 // triangle is binned as it is set up, its record streamed to memory (stages.h):
-// bins[chunk][tile] lists indices into setupParts[chunk].
+// bins[chunk] lists indices into setupParts[chunk] by tile.
 void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
                                     const detail::TileGrid& grid, FrameStats& stats) {
   using namespace detail;
@@ -216,9 +219,12 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   }
   const size_t nChunks = chunks.size();
   const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
-  clipParts.resize(nChunks);
-  setupParts.resize(nChunks);
-  bins.resize(nChunks);
+  activeChunks = nChunks;
+  if (clipParts.size() < nChunks) {
+    clipParts.resize(nChunks);
+    setupParts.resize(nChunks);
+    bins.resize(nChunks);
+  }
   std::vector<SetupCounts> setupCounts(nChunks);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, nChunks, 1),
@@ -229,12 +235,11 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
           part.clear();
           part.draw = ch.draw;
           clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
-          auto& b = bins[c];
-          b.resize(tiles);
-          for (auto& v : b)
-            v.clear();
+          ChunkBins& b = bins[c];
+          b.pairs.clear();
           setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c], b,
                          setupCounts[c]);
+          b.sortByTile(tiles);
         }
       },
       tbb::simple_partitioner());
@@ -281,8 +286,8 @@ uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCa
         fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
   uint64_t written = 0;
   ShadeInputs in{};
-  for (size_t c = 0; c < bins.size(); ++c) {
-    const std::vector<uint32_t>& bin = bins[c][tile];
+  for (size_t c = 0; c < activeChunks; ++c) {
+    const std::span<const uint32_t> bin = bins[c].tile(tile);
     if (bin.empty())
       continue;
     const TriangleSetup* setups = setupParts[c].data();

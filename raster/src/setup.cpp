@@ -130,7 +130,7 @@ void streamingDone() {
 
 void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
                     const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
-                    std::vector<std::vector<uint32_t>>& bins, SetupCounts& counts) {
+                    ChunkBins& bins, SetupCounts& counts) {
   const bool cull = draw.state.cullBackFaces;
   if (out.size() < in.refs.size())
     out.resize(in.refs.size());

@@ -140,17 +140,37 @@ struct TileGrid {
 };
 TileGrid makeTileGrid(int tileSize, int width, int height);
 
+// A chunk's triangles by tile, in submission order: the indices (into the chunk's set-up
+// records) binned to tile t are tile(t). Binning appends (tile, index) pairs; sortByTile
+// then orders them by tile, stably (a counting sort). Its memory is the chunk's largest
+// number of pairs so far, whichever tiles they fell in: a frame whose triangles fall in
+// other tiles than the last one's reuses it (per-tile lists would each keep the most that
+// tile ever had, and grow as the view wanders).
+struct ChunkBins {
+  std::vector<uint64_t> pairs; // tile << 32 | index, as binned
+  std::vector<uint32_t> first; // per tile and one more: where its indices start in items
+  std::vector<uint32_t> items;
+  std::vector<uint32_t> cursor;
+
+  void add(size_t tile, uint32_t index) { pairs.push_back(uint64_t(tile) << 32 | index); }
+  void sortByTile(size_t tiles);
+  bool empty() const { return pairs.empty(); }
+  std::span<const uint32_t> tile(size_t t) const {
+    return {items.data() + first[t], first[t + 1] - first[t]};
+  }
+};
+
 // The tiles of a triangle whose bounding box spans several (bin.cpp).
 void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid& grid, int tx0,
-                         int tx1, int ty0, int ty1, std::vector<std::vector<uint32_t>>& bins);
+                         int tx1, int ty0, int ty1, ChunkBins& bins);
 
-// Appends index to bins[t] for every tile t the triangle may cover.
+// Bins index to every tile the triangle may cover.
 inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
-                        std::vector<std::vector<uint32_t>>& bins) {
+                        ChunkBins& bins) {
   const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
   const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
   if (tx0 == tx1 && ty0 == ty1)
-    bins[static_cast<size_t>(ty0) * grid.tilesX + tx0].push_back(index);
+    bins.add(static_cast<size_t>(ty0) * grid.tilesX + tx0, index);
   else
     binTriangleSpanning(t, index, grid, tx0, tx1, ty0, ty1, bins);
 }
@@ -161,7 +181,7 @@ inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& 
 // which do not first fetch the lines that the other cores read in the last frame).
 void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
                     const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
-                    std::vector<std::vector<uint32_t>>& bins, SetupCounts& counts);
+                    ChunkBins& bins, SetupCounts& counts);
 
 // rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
 struct ShadeInputs {

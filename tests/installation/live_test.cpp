@@ -210,6 +210,36 @@ TEST_CASE("scripts: JSON lines of pen samples, every bad line naming the file, l
   }
 }
 
+TEST_CASE("a soak's random strokes: seeded, in time order, through every kind of icon",
+          "[installation]") {
+  const scene::DigitiserTemplate sheet = scene::defaultTemplate();
+  RandomStrokes a(sheet, 7), b(sheet, 7), c(sheet, 8);
+  scene::InteractionState state;
+  uint32_t effects = 0;
+  double t = 0.0;
+  bool down = false, differs = false;
+  int strokes = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const scene::PenSample s = a.next(), u = b.next(), v = c.next();
+    REQUIRE((s.t == u.t && s.mm == u.mm && s.down == u.down)); // the same seed, the same
+    differs |= s.mm != v.mm;
+    REQUIRE(s.t - t >= 0.004);
+    REQUIRE(s.t - t <= 0.024 + 1e-12);
+    t = s.t;
+    REQUIRE((s.mm.x >= -20.0 && s.mm.x <= sheet.sizeMm.x + 20.0));
+    REQUIRE((s.mm.y >= -20.0 && s.mm.y <= sheet.sizeMm.y + 20.0));
+    strokes += down && !s.down;
+    down = s.down;
+    effects |= scene::applyPen(sheet, state, s).changed;
+    scene::advance(state, 0.014);
+  }
+  REQUIRE(differs);
+  REQUIRE(strokes > 300); // 1 to 12 samples a stroke
+  REQUIRE(effects ==
+          (scene::PenEffect::Peel | scene::PenEffect::Lateral | scene::PenEffect::Turntable |
+           scene::PenEffect::Eye | scene::PenEffect::Popup));
+}
+
 TEST_CASE("OpenTrack datagrams: six little-endian doubles, anything else malformed",
           "[installation][tracker]") {
   auto datagram = [](std::array<double, 6> v) {

@@ -141,3 +141,41 @@ TEST_CASE("a pixel's tile by the grid's reciprocal equals the division for every
     REQUIRE(grid.tilesX == (kMaxTargetSize + size - 1) / size);
   }
 }
+
+TEST_CASE("a chunk's bins: each tile's indices in binning order, the memory that of the most "
+          "pairs whichever tiles they fall in",
+          "[raster]") {
+  std::mt19937 rng(5);
+  ChunkBins bins;
+  size_t capacity = 0;
+  for (int frame = 0; frame < 50; ++frame) {
+    const size_t tiles = frame < 25 ? 192 : 12; // the grid may change between frames
+    std::vector<std::vector<uint32_t>> want(tiles);
+    bins.pairs.clear();
+    for (uint32_t i = 0; i < 3000; ++i) {
+      // A frame's triangles crowd into a few tiles, other ones each frame.
+      const size_t tile = (frame * 7 + rng() % 3) % tiles;
+      bins.add(tile, i);
+      want[tile].push_back(i);
+      if (rng() % 4 == 0) { // a triangle over two tiles
+        const size_t other = (tile + 1) % tiles;
+        bins.add(other, i);
+        want[other].push_back(i);
+      }
+    }
+    bins.sortByTile(tiles);
+    for (size_t t = 0; t < tiles; ++t) {
+      const std::span<const uint32_t> got = bins.tile(t);
+      REQUIRE(std::vector<uint32_t>(got.begin(), got.end()) == want[t]);
+    }
+    const size_t now = bins.pairs.capacity() + bins.items.capacity();
+    if (frame == 5)
+      capacity = now;
+    if (frame > 5) // at most 3,000 x 2 pairs a frame, the vectors grown to that by now
+      REQUIRE(now <= capacity);
+  }
+  bins.pairs.clear();
+  bins.sortByTile(4);
+  for (size_t t = 0; t < 4; ++t)
+    REQUIRE(bins.tile(t).empty());
+}

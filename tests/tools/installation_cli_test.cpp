@@ -5,7 +5,6 @@
 #include <bit>
 #include <cstring>
 #include <filesystem>
-#include <random>
 #include <thread>
 
 #include <OpenImageIO/imageio.h>
@@ -218,44 +217,25 @@ TEST_CASE("rtb installation refuses bad input with one line before a window open
 TEST_CASE("soak: 10,000 frames of random strokes through every icon, resident memory flat",
           "[tools][installation][soak]") {
   // Under the sanitizers (ten times slower, and ASan's quarantine keeps freed memory
-  // resident by design) a fifth of the frames, checked for reports only.
+  // resident by design) a fifth of the frames, smaller, checked for reports only.
 #ifdef RTB_SANITIZED
   constexpr int kFrames = 2000;
   constexpr bool kMemory = false;
+  const std::string size = "128x96";
 #else
   constexpr int kFrames = 10000;
   constexpr bool kMemory = true;
+  const std::string size = "640x480"; // 80 tiles: the bins of a wandering view (docs/raster.md)
 #endif
   Scratch s;
   scene::Scene sc = scene::defaultScene();
   sc.phantomTriangles = 8192; // the phantom the suite's other tests use: frames of a few ms
   const std::string sceneFile = s.write("soak.toml", scene::writeScene(sc));
-  const scene::DigitiserTemplate tpl = scene::defaultTemplate();
-  std::mt19937_64 rng(2026);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::string script;
-  double t = 0.0;
-  for (int k = 0; k < 4000; ++k) { // far more than the run lasts: strokes all the way
-    const scene::TemplateIcon& icon = tpl.icons[rng() % tpl.icons.size()];
-    const int n = 1 + int(rng() % 12);
-    for (int i = 0; i <= n; ++i) {
-      glm::dvec2 p;
-      if (rng() % 10 == 0) // anywhere, on the sheet or off it
-        p = glm::dvec2(unit(rng) * 340 - 20, unit(rng) * 250 - 20);
-      else if (icon.kind == scene::IconKind::Peel || icon.kind == scene::IconKind::Lateral)
-        p = icon.start + unit(rng) * (icon.end - icon.start) +
-            glm::dvec2(unit(rng) - 0.5, unit(rng) - 0.5) * icon.captureMm;
-      else
-        p = icon.centre + glm::dvec2(unit(rng) - 0.5, unit(rng) - 0.5) * 2.0 * icon.radiusMm;
-      script += sample(t += 0.004 + 0.02 * unit(rng), p, i < n);
-    }
-  }
-  const std::string file = s.write("soak.jsonl", script);
   const fs::path out = s.dir / "dump";
   const testutil::Run r =
-      rtb(fmt::format("installation --scene \"{}\" --size 128x96 --script \"{}\" --frames {} "
+      rtb(fmt::format("installation --scene \"{}\" --size {} --soak 2026 --frames {} "
                       "--dump \"{}\"",
-                      sceneFile, file, kFrames, out.string()),
+                      sceneFile, size, kFrames, out.string()),
           kOffscreen);
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
@@ -268,10 +248,14 @@ TEST_CASE("soak: 10,000 frames of random strokes through every icon, resident me
     REQUIRE(end <= 1.05 * warm);
   // Frame times are the machine's (measured, not asserted: docs/installation.md).
   WARN(fmt::format("soak: {} frames, median {:.2f} ms, 99th percentile {:.2f} ms, max {:.2f} ms "
-                   "({:.1f} x the median); resident {:.0f} kB after warm-up, {:.0f} kB at the end",
+                   "({:.1f} x the median, {} frames over 3 x); resident {:.0f} kB after warm-up, "
+                   "{:.0f} kB at the end",
                    kFrames, j.at("ms_median").get<double>(), j.at("ms_p99").get<double>(),
                    j.at("ms_max").get<double>(),
-                   j.at("ms_max").get<double>() / j.at("ms_median").get<double>(), warm, end));
+                   j.at("ms_max").get<double>() / j.at("ms_median").get<double>(),
+                   j.at("frames_over_3x_median").get<int>(), warm, end));
+  // The strokes went through the icons: the state moved from the scene's.
+  REQUIRE(j.at("turntable_deg").get<double>() != 0.0);
 }
 
 TEST_CASE("rtb installation --tracker: the eye from OpenTrack datagrams on loopback, the "

@@ -475,6 +475,10 @@ Command addInstallation(CLI::App& app) {
   cmd->add_option("--script", st->request.script,
                   "Pen samples, JSON lines {\"t\", \"x_mm\", \"y_mm\", \"down\"}, fed as the "
                   "pointer's events");
+  cmd->add_option("--soak", a.soak,
+                  "Random strokes through every icon from this seed, fed as the pointer's events, "
+                  "until --frames, --seconds or quit (a soak: docs/installation.md)")
+      ->excludes("--script");
   cmd->add_option("--frames", a.frames, "Stop after this many frames");
   cmd->add_option("--seconds", a.seconds, "Stop after this many seconds")
       ->check(CLI::Range(0.0, 86400.0));

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,9 @@ struct AppOptions {
   LiveOptions live;
   std::vector<scene::PenSample> script; // fed by its times, as the pointer's events
   bool scripted = false;
-  uint64_t frames = 0; // > 0: stop after this many frames
-  double seconds = 0;  // > 0: stop after this long
+  std::optional<uint64_t> soak; // the seed of RandomStrokes fed as the pointer's events
+  uint64_t frames = 0;          // > 0: stop after this many frames
+  double seconds = 0;           // > 0: stop after this long
   bool fullscreen = false;
   int display = 0; // the projector's display (fullscreen)
   bool overlay = true;

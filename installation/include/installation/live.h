@@ -117,6 +117,7 @@ struct RunCounts {
   uint64_t frames = 0;
   double msMedian = 0, drawMsMedian = 0; // frame to frame, and our rasteriser's draw
   double msMax = 0, msP99 = 0;           // frame to frame, after the first kWarmUpFrames
+  uint64_t over3xMedian = 0;             // ... those frames over 3 x msMedian
   // Resident memory (kB, /proc/self/statm) after the warm-up (kWarmUpFrames and
   // kWarmUpSeconds, the particles' longest life: their buffers have grown) and at the end.
   uint64_t rssKbWarm = 0, rssKbEnd = 0;
