@@ -139,6 +139,25 @@ dmat4 paperCorrectedMatrix(double D, double alpha) {
                       dvec4(0.0, 0.0, 1.0, 0.0), dvec4(0.0, s, 0.0, D));
 }
 
+namespace {
+
+// diag(s_x, s_y, 1, 1): lengths on the projector's image plane at distance D, in units of the
+// window's (width/2, height/2), to the projector's NDC.
+dmat4 toProjectorImage(const PaperParameters& pp) {
+  return mat4FromRows(dvec4(pp.scaleX, 0, 0, 0), dvec4(0, pp.scaleY, 0, 0), dvec4(0, 0, 1, 0),
+                      dvec4(0, 0, 0, 1));
+}
+
+} // namespace
+
+dmat4 paperPrintedScaled(const PaperParameters& pp) {
+  return toProjectorImage(pp) * paperPrintedMatrix(pp.Dn, pp.alpha);
+}
+
+dmat4 paperCorrectedUnscaled(const PaperParameters& pp) {
+  return paperCorrectedMatrix(pp.D, pp.alpha);
+}
+
 PaperParameters paperParameters(const Viewing& v, const ProjectorModel& p) {
   requireViewerSide(v, p);
   const dvec3& a = p.axis();
@@ -154,6 +173,8 @@ PaperParameters paperParameters(const Viewing& v, const ProjectorModel& p) {
   pp.cosAlpha = std::sqrt(std::max(0.0, 1.0 - pp.sinAlpha * pp.sinAlpha));
   pp.alpha = std::asin(pp.sinAlpha);
   pp.horizontalTilt = glm::dot(v.h, a);
+  pp.roll = std::atan2(glm::dot(glm::cross(v.h, p.right()), a), glm::dot(v.h, p.right()));
+  pp.lensShift = p.parameters().lensShift;
   pp.Dn = 2.0 * pp.D / v.height;
   const double throwRatio = p.parameters().throwRatio;
   pp.scaleX = v.width * throwRatio / pp.D;
@@ -270,9 +291,8 @@ Keystone computeKeystone(KeystoneMode mode, std::optional<ZRow> zRow, const View
   case KeystoneMode::Paper: {
     k.paper = paperParameters(v, *projector);
     const PaperParameters& pp = *k.paper;
-    const dmat4 toProjectorImage = mat4FromRows(
-        dvec4(pp.scaleX, 0, 0, 0), dvec4(0, pp.scaleY, 0, 0), dvec4(0, 0, 1, 0), dvec4(0, 0, 0, 1));
-    k.matrix = withZRow(toProjectorImage * paperCorrectedMatrix(pp.Dn, pp.alpha), k.zRow, v, field);
+    k.matrix =
+        withZRow(toProjectorImage(pp) * paperCorrectedMatrix(pp.Dn, pp.alpha), k.zRow, v, field);
     break;
   }
   case KeystoneMode::Exact: {

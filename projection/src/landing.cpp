@@ -94,9 +94,21 @@ DepthSweep depthSweep(const dmat4& K, const Viewing& v, const ProjectorModel& p)
       set(d.rangeUsed, d.rangeRange, k, a->rangeUsed);
       set(d.bitsLost, d.bitsRange, k, -std::log2(a->rangeUsed));
       d.clipping += a->clipsKept;
+      d.farUnbounded += !std::isfinite(a->effectiveFar);
     }
   d.orderingKept = row(K, 2).z > 0.0 && d.nonPositive == 0;
   return d;
+}
+
+double farUnboundedFraction(const dmat4& K, const Viewing& v, const ProjectorModel& p) {
+  const int w = p.parameters().resolution.x, h = p.parameters().resolution.y;
+  size_t unbounded = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const auto a = depthAt(K, v, p.pixelToNdc(dvec2(i + 0.5, j + 0.5)));
+      unbounded += a && !std::isfinite(a->effectiveFar);
+    }
+  return double(unbounded) / (double(w) * double(h));
 }
 
 Parallax parallaxOnWindow(const Viewing& v, const dvec3& eyeA, const dvec3& eyeB,

@@ -6,6 +6,7 @@
 
 #include <projection/errors.h>
 #include <projection/keystone.h>
+#include <projection/landing.h>
 #include <projection/site.h>
 
 #include "projection/test_sites.h"
@@ -253,4 +254,59 @@ TEST_CASE("keystone matrices that mix z into x, y or w, or are singular, are rej
   dmat4 reversesDepth(1.0);
   reversesDepth[2][2] = -1.0;
   REQUIRE_THROWS_AS(analyseKeystone(reversesDepth, v, "matrix"), SetupError);
+}
+
+TEST_CASE("the share of the projector's pixels where nothing is clipped as far, from g alone",
+          "[projection][keystone]") {
+  // Under the near-exact row z'/w' = c (z + 1) / g - 1, so NDC +1 comes from source z =
+  // 2 g / c - 1; nothing is clipped as far where that is beyond the NDC z of an infinitely
+  // distant point, (f + n) / (f - n): where g >= c f / (f - n). g = 1 / (G (p, 1)).z.
+  const SiteProjection sp = projectSite(defaultSite());
+  const Viewing& v = sp.viewing;
+  const ProjectorModel& p = *sp.projector;
+  REQUIRE(sp.keystone.zRow == ZRow::NearExact);
+  const dmat3 G = windowNdcFromProjectorNdc(v, p);
+  const double c = sp.keystone.depth.gMin;
+  const int w = p.parameters().resolution.x, h = p.parameters().resolution.y;
+  size_t unbounded = 0, ties = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const dvec2 q = p.pixelToNdc(dvec2(i + 0.5, j + 0.5));
+      const double g = 1.0 / (G * dvec3(q, 1.0)).z;
+      const double edge = c * v.far / (v.far - v.near);
+      unbounded += g >= edge;
+      ties += std::abs(g - edge) < 1e-9;
+    }
+  const double want = double(unbounded) / (double(w) * double(h));
+  const double got = farUnboundedFraction(sp.keystone.matrix, v, p);
+  REQUIRE(std::abs(got - want) <= double(ties + 1) / (double(w) * double(h)));
+  REQUIRE((got > 0.3 && got < 0.7)); // about half the image on the default site
+  const DepthSweep sweep = depthSweep(sp.keystone.matrix, v, p);
+  REQUIRE(double(sweep.farUnbounded) / (double(w) * double(h)) == got);
+}
+
+TEST_CASE("a rolled projector: every other assumption of the paper holds, the roll is reported "
+          "and the paper's matrix lands far off",
+          "[projection][keystone]") {
+  Site s = defaultSite();
+  s.keystone = KeystoneMode::Paper;
+  const ProjectorModel upright(*s.projector);
+  const dvec3 o = upright.axis();
+  const double roll = 5.0 * std::numbers::pi / 180.0; // the up hint turned about the axis
+  const dvec3 up = upright.up();
+  s.projector->upHint = std::cos(roll) * up + std::sin(roll) * glm::cross(o, up);
+  const SiteProjection sp = projectSite(s);
+  const PaperParameters& pp = *sp.keystone.paper;
+  REQUIRE(std::abs(std::abs(pp.roll) - roll) < 1e-9);
+  REQUIRE(std::abs(pp.horizontalTilt) < 1e-12);
+  REQUIRE(glm::length(pp.axisHitNdc) < 1e-12);
+  REQUIRE(pp.lensShift == dvec2(0.0));
+  REQUIRE(std::abs(projectSite(defaultSite()).keystone.paper.value_or(PaperParameters{}).roll) <
+          1e-12);
+  const LandingReport land = measureLanding(sp.keystone.matrix, sp.viewing, *sp.projector);
+  REQUIRE(land.maxMm > 50.0); // 5 degrees of roll: the image lands 74 mm off
+  // The exact homography takes the roll in its stride.
+  const Keystone exact =
+      computeKeystone(KeystoneMode::Exact, std::nullopt, sp.viewing, &*sp.projector);
+  REQUIRE(measureLanding(exact.matrix, sp.viewing, *sp.projector).maxMm < 1e-6);
 }

@@ -86,6 +86,20 @@ TEST_CASE("rtb explain reads a site file given with --site", "[tools][explain]")
   const nlohmann::json j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("keystone_mode") == "paper");
   REQUIRE(j.at("site") == (s.dir / "paper.toml").string());
+  // The paper's assumptions, roll and lens shift among them; its depth: far clipped nowhere,
+  // and geometry in front of the window kept that the undistorted frustum would clip.
+  REQUIRE(j.at("paper").at("roll_deg").get<double>() == Approx(0.0).margin(1e-9));
+  REQUIRE(numbers(j.at("paper").at("lens_shift")) == std::vector<double>{0, 0});
+  REQUIRE(j.at("keystone_depth").at("effective_far_unbounded_fraction").get<double>() == 1.0);
+  REQUIRE(j.at("keystone_depth").at("keeps_clipped_geometry") == true);
+  REQUIRE(j.at("keystone_depth").at("clips_kept_geometry") == false);
+  const Run t = rtb("explain --site \"" + (s.dir / "paper.toml").string() + "\"");
+  REQUIRE(t.exitCode == 0);
+  for (const char* says :
+       {"alpha   vertical tilt, sin alpha = u . o", "roll about the axis", "lens shift (assumed 0)",
+        "height tau/(rho D)", "unbounded at 100.00 % of the projector's pixels",
+        "keeps what the undistorted frustum clips     = yes"})
+    REQUIRE_THAT(t.out, Catch::Contains(says));
 }
 
 TEST_CASE("rtb explain: bad input is one line naming file and field, exit 2, no output",

@@ -53,9 +53,30 @@ TEST_CASE("rtb keystone with no arguments passes for the default site", "[tools]
   CHECK(m.at("exact").at("max_mm").get<double>() < 1e-6);
   CHECK(m.at("exact").at("dots").at("missing") == 0);
   CHECK(m.at("exact").at("dots").at("max_px").get<double>() < 0.1);
-  // How far off the printed matrix would have put the image.
-  CHECK(m.at("paper-printed").at("max_mm").get<double>() > 100.0);
-  CHECK(m.at("paper-printed").at("within_bound") == false);
+  // How far off the printed matrix would have put the image, and each of its two faults
+  // alone: the printed layout with the units normalised, the corrected one with D in metres.
+  for (const char* bad : {"paper-printed", "printed-scaled", "paper-unscaled"}) {
+    INFO(bad);
+    CHECK(m.at(bad).at("max_mm").get<double>() > 100.0);
+    CHECK(m.at(bad).at("within_bound") == false);
+  }
+  CHECK(m.at("paper").at("max_mm").get<double>() < 1e-6); // both fixed
+  // Where nothing is clipped as far: the share of the projector's pixels, the same as rtb
+  // explain's (the paper's row clips far everywhere here; near-exact about half the image).
+  const testutil::Run e = rtb("explain --json");
+  REQUIRE(e.exitCode == 0);
+  const double explained = nlohmann::json::parse(e.out)
+                               .at("keystone_depth")
+                               .at("effective_far_unbounded_fraction")
+                               .get<double>();
+  const double swept =
+      j.at("depth").at("near-exact").at("effective_far_unbounded_fraction").get<double>();
+  CHECK(swept == explained);
+  CHECK((swept > 0.3 && swept < 0.7));
+  CHECK(j.at("depth").at("paper").at("effective_far_unbounded_fraction").get<double>() == 0.0);
+  const double normalised =
+      j.at("depth").at("normalised").at("effective_far_unbounded_fraction").get<double>();
+  CHECK((normalised > 0.0 && normalised < swept));
   CHECK(m.at("none").at("within_bound") == false);
   // Depth: the near-exact row keeps everything, the paper's row clips where w' < w.
   CHECK(j.at("depth").at("near-exact").at("clips_kept_geometry") == false);

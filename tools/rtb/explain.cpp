@@ -1,11 +1,13 @@
 #include <cmath>
 #include <iterator>
+#include <optional>
 
 #include <fmt/format.h>
 #include <rtb/explain.h>
 #include <rtb/json.h>
 
 #include <projection/errors.h>
+#include <projection/landing.h>
 
 namespace rtb {
 namespace {
@@ -43,6 +45,21 @@ std::string distance(double d) {
   return std::isfinite(d) ? fmt::format("{:.6f} m", d) : "unbounded";
 }
 
+// The share of the projector's pixels where nothing is clipped as far (rtb keystone's depth
+// sweep counts the same pixels); none without a projector.
+std::optional<double> farUnboundedShare(const SiteProjection& sp) {
+  if (!sp.projector)
+    return std::nullopt;
+  return farUnboundedFraction(sp.keystone.matrix, sp.viewing, *sp.projector);
+}
+
+// Whether K keeps depths the undistorted frustum clips: its effective near nearer than the
+// frustum's near somewhere, or its effective far farther than the frustum's far.
+bool keepsClipped(const DepthEffect& e, const Viewing& v) {
+  constexpr double kSlack = 1e-9;
+  return e.effectiveNearMin < v.near * (1.0 - kSlack) || e.effectiveFarMax > v.far * (1.0 + kSlack);
+}
+
 void matrix(std::string& out, std::string_view title, std::string_view note, const dmat4& m) {
   auto o = std::back_inserter(out);
   fmt::format_to(o, "\n  {}\n", title);
@@ -70,11 +87,11 @@ std::string_view modeEquation(KeystoneMode m) {
   case KeystoneMode::None:
     return "K = I: the framebuffer is the eye's image of the window, undistorted";
   case KeystoneMode::PaperPrinted:
-    return "eq. 14 exactly as printed, read with column vectors: y' = D cos(a) y + sin(a) w, "
-           "w' = D w (violates eq. 13)";
+    return "eq. 14 exactly as printed, read with column vectors: y' = D cos(alpha) y + "
+           "sin(alpha) w, w' = D w, D in metres (violates eq. 13)";
   case KeystoneMode::Paper:
-    return "eq. 14 corrected: x' = Dn x, y' = Dn cos(a) y, w' = sin(a) y + Dn w, Dn = 2 D / "
-           "height, then scaled to the projector's image at distance D";
+    return "eq. 14 corrected: x' = Dn x, y' = Dn cos(alpha) y, w' = sin(alpha) y + Dn w, Dn = "
+           "2 D / height, then scaled to the projector's image at distance D";
   case KeystoneMode::Exact:
     return "the homography from window NDC to projector NDC, from the projector's pose, throw "
            "ratio, lens shift and resolution";
@@ -186,14 +203,19 @@ std::string explainText(const SiteProjection& sp) {
   if (k.paper) {
     const PaperParameters& pp = *k.paper;
     line(out, "D       projector to axis hit, along the axis", fmt::format("{:.6f} m", pp.D));
-    line(out, "a       vertical tilt, sin a = u . axis",
-         fmt::format("{:.6f} degrees", pp.alpha * 180.0 / 3.14159265358979323846));
-    line(out, "axis hit (window NDC; the paper assumes 0)", vec(pp.axisHitNdc));
-    line(out, "h . axis (horizontal tilt; paper assumes 0)",
-         fmt::format("{:.6f}", pp.horizontalTilt));
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    line(out, "alpha   vertical tilt, sin alpha = u . o",
+         fmt::format("{:.6f} degrees (o: the optical axis)", pp.alpha * kDeg));
+    fmt::format_to(o,
+                   "  the paper's assumptions (the paper modes are exact only where all hold):\n");
+    line(out, "  axis hit, window NDC (assumed 0)", vec(pp.axisHitNdc));
+    line(out, "  h . o, horizontal tilt (assumed 0)", fmt::format("{:.6f}", pp.horizontalTilt));
+    line(out, "  roll about the axis (assumed 0)", fmt::format("{:.6f} degrees", pp.roll * kDeg));
+    line(out, "  lens shift (assumed 0)",
+         fmt::format("({:.6f}, {:.6f})", pp.lensShift.x, pp.lensShift.y));
     if (k.mode == KeystoneMode::Paper) {
       line(out, "Dn = 2 D / height", fmt::format("{:.6f}", pp.Dn));
-      line(out, "image scale (width, height) tau / D",
+      line(out, "image scale: width tau/D, height tau/(rho D)",
            fmt::format("{:.6f}, {:.6f}", pp.scaleX, pp.scaleY));
     }
   }
@@ -207,10 +229,16 @@ std::string explainText(const SiteProjection& sp) {
        fmt::format("[{:.2f} %, {:.2f} %]", 100.0 * e.rangeUsedMin, 100.0 * e.rangeUsedMax));
   line(out, "effective near distance",
        fmt::format("[{}, {}]", distance(e.effectiveNearMin), distance(e.effectiveNearMax)));
+  const std::optional<double> unbounded = farUnboundedShare(sp);
   line(out, "effective far distance",
-       fmt::format("[{}, {}]", distance(e.effectiveFarMin), distance(e.effectiveFarMax)));
+       fmt::format("[{}, {}]{}", distance(e.effectiveFarMin), distance(e.effectiveFarMax),
+                   unbounded && *unbounded > 0.0
+                       ? fmt::format(", unbounded at {:.2f} % of the projector's pixels",
+                                     100.0 * *unbounded)
+                       : ""));
   line(out, "depth order per pixel kept", e.orderingKept ? "yes" : "no");
   line(out, "clips what the undistorted frustum keeps", e.clipsKeptGeometry ? "YES" : "no");
+  line(out, "keeps what the undistorted frustum clips", keepsClipped(e, v) ? "yes" : "no");
 
   fmt::format_to(o, "\n5. Matrices\n");
   matrix(out, "T = viewFromWorld = [h u n VP; 0 0 0 1]^-1 (GL_MODELVIEW, glMultMatrix)", "",
@@ -278,7 +306,9 @@ ordered_json explainJson(const SiteProjection& sp) {
                   {"scale", json(dvec2(pp.scaleX, pp.scaleY))},
                   {"axis_hit", json(pp.axisHit)},
                   {"axis_hit_ndc", json(pp.axisHitNdc)},
-                  {"horizontal_tilt", pp.horizontalTilt}};
+                  {"horizontal_tilt", pp.horizontalTilt},
+                  {"roll_deg", pp.roll * 180.0 / 3.14159265358979323846},
+                  {"lens_shift", json(pp.lensShift)}};
   }
   const DepthEffect& e = k.depth;
   j["keystone_depth"] = {
@@ -288,8 +318,10 @@ ordered_json explainJson(const SiteProjection& sp) {
       {"range_used", {e.rangeUsedMin, e.rangeUsedMax}},
       {"effective_near", {jsonDistance(e.effectiveNearMin), jsonDistance(e.effectiveNearMax)}},
       {"effective_far", {jsonDistance(e.effectiveFarMin), jsonDistance(e.effectiveFarMax)}},
+      {"effective_far_unbounded_fraction", farUnboundedShare(sp).value_or(0.0)},
       {"ordering_kept", e.orderingKept},
-      {"clips_kept_geometry", e.clipsKeptGeometry}};
+      {"clips_kept_geometry", e.clipsKeptGeometry},
+      {"keeps_clipped_geometry", keepsClipped(e, v)}};
   if (sp.projector) {
     const ProjectorModel& pm = *sp.projector;
     const Projector& p = pm.parameters();

@@ -80,6 +80,21 @@ std::vector<Candidate> candidatesOf(const KeystoneRequest& req,
       c.unusable = e.what();
     }
     candidates.push_back(c);
+    // The printed matrix's two faults apart: each fixed alone (docs/projection.md, 3.1-3.2).
+    if (mode == projection::KeystoneMode::PaperPrinted)
+      for (const auto& [name, make] :
+           {std::pair{"printed-scaled", &projection::paperPrintedScaled},
+            std::pair{"paper-unscaled", &projection::paperCorrectedUnscaled}}) {
+        Candidate f{name, std::nullopt, ""};
+        try {
+          const dmat4 K = make(projection::paperParameters(v, p));
+          projection::analyseKeystone(K, v, "matrix");
+          f.K = K;
+        } catch (const projection::SetupError& e) {
+          f.unusable = e.what();
+        }
+        candidates.push_back(f);
+      }
   }
   checked = std::string(projection::toString(sp.keystone.mode));
   if (!req.matrix.empty()) {
@@ -203,9 +218,9 @@ Section depthByZRow(const Context& ctx, const dmat4& K, const std::string& check
   nlohmann::ordered_json& depth = section.json;
   std::string& lines = section.lines;
   lines += fmt::format("  depth under {} ({}x{} projector pixels), per z row:\n"
-                       "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n",
+                       "  {:<11} {:>13} {:>19} {:>29} {:>13} {:>9} {:>6} {:>8}\n",
                        checkedName, res.x, res.y, "z row", "w'/w", "effective near m",
-                       "effective far m", "range used", "bits lost", "order", "clips");
+                       "effective far m (unbounded)", "range used", "bits lost", "order", "clips");
   for (projection::ZRow z :
        {projection::ZRow::Paper, projection::ZRow::Normalised, projection::ZRow::NearExact}) {
     const std::string name(projection::toString(z));
@@ -223,7 +238,9 @@ Section depthByZRow(const Context& ctx, const dmat4& K, const std::string& check
     };
     dz["g"] = span(sweep.gRange);
     dz["effective_near_m"] = span(sweep.nearRange);
-    dz["effective_far_m"] = span(sweep.farRange);
+    dz["effective_far_m"] = span(sweep.farRange); // the finite values; and where unbounded:
+    const double unbounded = double(sweep.farUnbounded) / (double(res.x) * double(res.y));
+    dz["effective_far_unbounded_fraction"] = unbounded;
     dz["range_used"] = span(sweep.rangeRange);
     dz["bits_lost"] = span(sweep.bitsRange);
     nlohmann::ordered_json files;
@@ -243,9 +260,11 @@ Section depthByZRow(const Context& ctx, const dmat4& K, const std::string& check
       return fmt::format(fmt::runtime(spec), r.lo, r.hi);
     };
     lines += fmt::format(
-        "  {:<11} {:>13} {:>19} {:>17} {:>13} {:>9} {:>6} {:>8}\n", name,
+        "  {:<11} {:>13} {:>19} {:>29} {:>13} {:>9} {:>6} {:>8}\n", name,
         text(sweep.gRange, "{:.3f}..{:.3f}"), text(sweep.nearRange, "{:.4f}..{:.4f}"),
-        std::isfinite(sweep.farRange.hi) ? text(sweep.farRange, "{:.2f}..{:.2f}") : "inf",
+        unbounded == 1.0 ? std::string("unbounded (100 %)")
+                         : fmt::format("{} ({:.1f} %)", text(sweep.farRange, "{:.2f}..{:.2f}"),
+                                       100.0 * unbounded),
         text(sweep.rangeRange, "{:.3f}..{:.3f}"), fmt::format("{:.2f}", sweep.bitsRange.hi),
         ordering ? "kept" : "LOST", clipping ? fmt::format("{} px", clipping) : "none");
   }

@@ -47,11 +47,15 @@ struct PaperParameters {
   double alpha = 0.0; // vertical tilt, radians; sin(alpha) = u . axis
   double sinAlpha = 0.0, cosAlpha = 1.0;
   double horizontalTilt = 0.0; // h . axis; the paper assumes 0
-  dvec3 axisHit{0.0};          // where the optical axis meets the window plane
-  dvec2 axisHitNdc{0.0};       // its window NDC; the paper assumes (0, 0)
-  double Dn = 0.0;             // D in the unit of window NDC y: Dn = 2 D / height
-  double scaleX = 1.0;         // (width/2) / (projector image half-width at distance D)
-  double scaleY = 1.0;         // (height/2) / (projector image half-height at distance D)
+  // The projector's roll about its axis, radians: the signed angle from the window's h to
+  // the projector's image right, about the axis; the paper assumes 0 (image rows along h).
+  double roll = 0.0;
+  dvec2 lensShift{0.0};  // the paper assumes (0, 0)
+  dvec3 axisHit{0.0};    // where the optical axis meets the window plane
+  dvec2 axisHitNdc{0.0}; // its window NDC; the paper assumes (0, 0)
+  double Dn = 0.0;       // D in the unit of window NDC y: Dn = 2 D / height
+  double scaleX = 1.0;   // (width/2) / (projector image half-width at distance D)
+  double scaleY = 1.0;   // (height/2) / (projector image half-height at distance D)
 };
 
 // What K does to depth, over the projector viewport (extremes occur at its corners: g is
@@ -83,6 +87,13 @@ dmat4 paperPrintedMatrix(double D, double alpha);
 // Eq. 14 as (13) needs it: rows [D 0 0 0], [0 D cos a 0 0], [0 0 1 0], [0 sin a 0 D].
 // Exact for x, y in the same unit as D.
 dmat4 paperCorrectedMatrix(double D, double alpha);
+
+// The paper-printed mode's two faults one at a time (docs/projection.md, 3.1 and 3.2), for
+// rtb keystone to show apart: eq. 14's printed layout with the units normalised (Dn, then
+// the scale to the projector's image), and the corrected layout with D in metres, unscaled.
+// (Both fixed is the Paper mode; neither is PaperPrinted.)
+dmat4 paperPrintedScaled(const PaperParameters& pp);
+dmat4 paperCorrectedUnscaled(const PaperParameters& pp);
 
 // D, alpha and the unit normalisation for the given projector and window. Throws
 // SetupError when the projector is not on the viewer's side of the window plane or

@@ -69,9 +69,13 @@ struct DepthSweep {
   Range gRange, nearRange, farRange, rangeRange, bitsRange;
   size_t nonPositive = 0;    // pixels where w' <= 0
   size_t clipping = 0;       // pixels where the frustum's near or far lands outside [-1, 1]
+  size_t farUnbounded = 0;   // pixels where nothing is clipped as far (effective far +inf)
   bool orderingKept = false; // K's z entry > 0 and w' > 0 at every pixel
 };
 DepthSweep depthSweep(const dmat4& K, const Viewing& v, const ProjectorModel& p);
+// The share of the projector's pixel centres where nothing is clipped as far under K (the
+// effective far distance unbounded): what rtb explain and rtb keystone both report.
+double farUnboundedFraction(const dmat4& K, const Viewing& v, const ProjectorModel& p);
 
 // How far apart on the window two eyes see the same points (parallax), in mm.
 struct Parallax {
