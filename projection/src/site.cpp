@@ -1,6 +1,9 @@
+#include <utility>
+
 #include <fmt/format.h>
 
 #include <projection/errors.h>
+#include <projection/input.h>
 #include <projection/landing.h>
 #include <projection/site.h>
 #include <projection/toml_fields.h>
@@ -16,17 +19,64 @@ int Site::lineOf(std::string_view field) const {
   return table != lines.end() ? table->second : 0;
 }
 
-Site parseSite(std::string_view text, const std::string& file) {
+SiteOverride parseSiteOverride(std::string_view argument) {
+  const size_t eq = argument.find('=');
+  const std::string key(argument.substr(0, eq));
+  const size_t dot = key.find('.');
+  if (eq == std::string_view::npos || dot == std::string::npos || dot == 0 ||
+      dot + 1 == key.size() || key.find('.', dot + 1) != std::string::npos)
+    throw InputError(
+        "<command line>", 0, "--set",
+        fmt::format("{}: expected TABLE.KEY=VALUE (viewer.eye=[0.3,-2,2.5])", quote(argument)));
+  return {key, std::string(argument.substr(eq + 1))};
+}
+
+namespace {
+
+// The overrides put into the file's tables, each value a TOML document of its own.
+void applyOverrides(toml::table& root, std::span<const SiteOverride> overrides) {
+  for (const SiteOverride& o : overrides) {
+    const std::string source = "--set " + o.key;
+    toml::table value;
+    try {
+      value = toml::parse("value = " + o.value, source);
+    } catch (const toml::parse_error& e) {
+      throw InputError("<command line>", 0, source,
+                       fmt::format("{}: not a TOML value ({})", quote(o.value), e.description()));
+    }
+    if (value.size() != 1)
+      throw InputError("<command line>", 0, source,
+                       fmt::format("{}: expected one TOML value", quote(o.value)));
+    const size_t dot = o.key.find('.');
+    const std::string table = o.key.substr(0, dot), key = o.key.substr(dot + 1);
+    if (table != "window" && table != "viewer" && table != "frustum" && table != "projector" &&
+        table != "tracker")
+      throw InputError("<command line>", 0, source,
+                       "unknown table (expected window, viewer, frustum, projector, tracker)");
+    toml::node* t = root.get(table);
+    if (t == nullptr)
+      t = &root.insert_or_assign(table, toml::table{}).first->second;
+    if (!t->is_table())
+      failAt("<command line>", *t, table, "must be a table");
+    t->as_table()->insert_or_assign(key, std::move(*value.get("value"))); // its source kept
+  }
+}
+
+} // namespace
+
+Site parseSite(std::string_view text, const std::string& file,
+               std::span<const SiteOverride> overrides) {
   Site site;
   site.file = file;
-  const toml::table root = parseToml(text, file);
+  toml::table root = parseToml(text, file);
+  applyOverrides(root, overrides);
   for (auto&& [key, node] : root) {
     const std::string_view k = key.str();
     if (k != "window" && k != "viewer" && k != "frustum" && k != "projector" && k != "tracker")
-      throw InputError(file, lineOfNode(node), std::string(k),
-                       "unknown table (expected window, viewer, frustum, projector, tracker)");
+      failAt(file, node, std::string(k),
+             "unknown table (expected window, viewer, frustum, projector, tracker)");
     if (!node.is_table())
-      throw InputError(file, lineOfNode(node), std::string(k), "must be a table");
+      failAt(file, node, std::string(k), "must be a table");
     site.lines[std::string(k)] = lineOfNode(node);
   }
   const TomlFields top(file, site.lines, root, "");
@@ -118,12 +168,12 @@ std::array<dvec3, 2> stereoEyes(const Site& site) {
   return {v.eye - half, v.eye + half};
 }
 
-Site loadSite(const std::string& path) {
-  return parseSite(readTextFile(path, "site file"), path);
+Site loadSite(const std::string& path, std::span<const SiteOverride> overrides) {
+  return parseSite(readTextFile(path, "site file"), path, overrides);
 }
 
-Site defaultSite() {
-  return parseSite(defaultSiteText(), std::string(kDefaultSiteName));
+Site defaultSite(std::span<const SiteOverride> overrides) {
+  return parseSite(defaultSiteText(), std::string(kDefaultSiteName), overrides);
 }
 
 double litFraction(const Viewing& v, const ProjectorModel& p) {
@@ -154,7 +204,10 @@ SiteProjection projectSite(const Site& site) {
     sp.keystone = computeKeystone(site.keystone, site.zRow, sp.viewing,
                                   sp.projector ? &*sp.projector : nullptr);
   } catch (const SetupError& e) {
-    throw InputError(site.file, site.lineOf(e.field()), e.field(), e.reason());
+    const int line = site.lineOf(e.field());
+    if (line == kCommandLine)
+      throw InputError("<command line>", 0, "--set " + e.field(), e.reason());
+    throw InputError(site.file, line, e.field(), e.reason());
   }
   sp.clipFromWorld = sp.keystone.matrix * sp.viewing.clipFromView * sp.viewing.viewFromWorld;
   return sp;

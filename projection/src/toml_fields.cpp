@@ -31,7 +31,19 @@ std::string typeName(const toml::node& n) {
 } // namespace
 
 int lineOfNode(const toml::node& n) {
-  return static_cast<int>(n.source().begin.line);
+  return fromCommandLine(n) ? kCommandLine : static_cast<int>(n.source().begin.line);
+}
+
+bool fromCommandLine(const toml::node& n) {
+  const auto& path = n.source().path;
+  return path && path->rfind("--set ", 0) == 0;
+}
+
+void failAt(const std::string& file, const toml::node& n, const std::string& field,
+            const std::string& why) {
+  if (fromCommandLine(n))
+    throw InputError("<command line>", 0, *n.source().path, why);
+  throw InputError(file, lineOfNode(n), field, why);
 }
 
 std::string readTextFile(const std::string& path, std::string_view what) {
@@ -171,7 +183,7 @@ std::optional<std::string> TomlFields::optionalString(std::string_view key) cons
 }
 
 void TomlFields::fail(const toml::node& n, const std::string& f, const std::string& why) const {
-  throw InputError(file_, lineOfNode(n), f, why);
+  failAt(file_, n, f, why);
 }
 
 std::string TomlFields::field(std::string_view key) const {

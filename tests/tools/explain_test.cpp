@@ -161,3 +161,80 @@ TEST_CASE("rtb: unknown options are bad input", "[tools][explain]") {
   REQUIRE(r.out.empty());
   REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }
+
+TEST_CASE("rtb explain --set: a site field from the command line gives what editing the file "
+          "gives, and the same errors naming --set and the key",
+          "[tools][explain]") {
+  struct Case {
+    std::string from, to; // the edit of the default site's text
+    std::string set;      // the same as --set
+  };
+  const std::vector<Case> good = {
+      {"eye = [0.8, -2.5, 3.3]", "eye = [0.3,-2,2.5]", "viewer.eye=[0.3,-2,2.5]"},
+      {"keystone    = \"exact\"", "keystone    = \"paper\"", "projector.keystone=\"paper\""},
+      {"throw_ratio = 2.8", "throw_ratio = 2.2", "projector.throw_ratio=2.2"},
+      {"far = 10.0", "far = 10.0\nnear = 1.5", "frustum.near=1.5"}, // a key the file lacks
+  };
+  for (const Case& c : good) {
+    INFO(c.set);
+    Scratch s;
+    std::string text(defaultSiteText());
+    const size_t at = text.find(c.from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, c.from.size(), c.to);
+    std::ofstream(s.dir / "edited.toml") << text;
+    const Run edited = rtb("explain --json --site \"" + (s.dir / "edited.toml").string() + "\"");
+    const Run set = rtb("explain --json --set '" + c.set + "'");
+    REQUIRE(edited.exitCode == 0);
+    REQUIRE(set.exitCode == 0);
+    nlohmann::json a = nlohmann::json::parse(edited.out), b = nlohmann::json::parse(set.out);
+    a.erase("site");
+    b.erase("site");
+    REQUIRE(a == b);
+    REQUIRE(a != nlohmann::json::parse(rtb("explain --json").out).erase("site")); // it moved
+  }
+  // The last of two wins; they apply to a --site file too.
+  const Run twice =
+      rtb("explain --json --set 'viewer.eye=[0,0,9]' --set 'viewer.eye=[0.3,-2,2.5]'");
+  REQUIRE(nlohmann::json::parse(twice.out).at("d").get<double>() == Approx(1.7));
+
+  struct Bad {
+    std::string from, to, set, field, says;
+  };
+  const std::vector<Bad> bad = {
+      {"eye = [0.8, -2.5, 3.3]", "eye = [0.3, -2]", "viewer.eye=[0.3,-2]", "viewer.eye",
+       "must be an array of 3 numbers"},
+      {"eye = [0.8, -2.5, 3.3]", "eye = [0.8, -2.5, -1.0]", "viewer.eye=[0.8,-2.5,-1.0]",
+       "viewer.eye", "must be in front of the window plane"},
+      {"up     = [0.0, 1.0, 0.0]", "up     = [0.0, 1.0, 1.0]", "window.up=[0,1,1]", "window.up",
+       "must be perpendicular to window.normal"},
+      {"height = 1.60", "height = \"tall\"", "window.height=\"tall\"", "window.height",
+       "must be a number"},
+      {"width  = 0.60", "widht  = 0.60", "window.widht=0.6", "window.widht", "unknown key"},
+      {"", "", "bogus.x=1", "bogus.x", "unknown table"},
+      {"", "", "viewer.eye=[1,2", "viewer.eye", "not a TOML value"},
+      {"", "", "eye=[1,2,3]", "", "expected TABLE.KEY=VALUE"},
+  };
+  for (const Bad& c : bad) {
+    INFO(c.set);
+    const Run r = rtb("explain --set '" + c.set + "'");
+    INFO(r.err);
+    REQUIRE(r.exitCode == 2);
+    REQUIRE(r.out.empty());
+    REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    REQUIRE_THAT(r.err, Catch::Contains("<command line>: --set" +
+                                        (c.field.empty() ? "" : " " + c.field) + ": "));
+    REQUIRE_THAT(r.err, Catch::Contains(c.says));
+    if (c.from.empty())
+      continue;
+    // The file with the same edit says the same, naming the file's line instead.
+    Scratch s;
+    std::string text(defaultSiteText());
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    std::ofstream(s.dir / "bad.toml") << text;
+    const Run f = rtb("explain --site \"" + (s.dir / "bad.toml").string() + "\"");
+    REQUIRE(f.exitCode == 2);
+    const std::string why = r.err.substr(r.err.find(c.field + ": ") + c.field.size() + 2);
+    REQUIRE(f.err.substr(f.err.find(c.field + ": ") + c.field.size() + 2) == why);
+  }
+}

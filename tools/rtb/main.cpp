@@ -158,8 +158,9 @@ private:
   std::string size_, isa_ = "best";
 };
 
-projection::Site siteFrom(const std::string& path) {
-  return path.empty() ? projection::defaultSite() : projection::loadSite(path);
+projection::Site siteFrom(const std::string& path,
+                          std::span<const projection::SiteOverride> set = {}) {
+  return path.empty() ? projection::defaultSite(set) : projection::loadSite(path, set);
 }
 
 // More threads than cores when asked for: a Rasterizer leaves TBB's process-wide limit to
@@ -181,6 +182,7 @@ struct Command {
 Command addExplain(CLI::App& app) {
   struct State {
     std::string site;
+    std::vector<std::string> set;
     bool json = false;
   };
   auto st = std::make_shared<State>();
@@ -188,9 +190,16 @@ Command addExplain(CLI::App& app) {
       "explain", "Every quantity of section 3.1 and the final matrices, for a site");
   cmd->add_option("--site", st->site,
                   "Site file (TOML); default: the built-in sites/gustavianum.toml");
+  cmd->add_option("--set", st->set,
+                  "TABLE.KEY=VALUE: a site field, a TOML value, as if the file said it "
+                  "(--set viewer.eye=[0.3,-2,2.5]); repeatable")
+      ->allow_extra_args(false);
   cmd->add_flag("--json", st->json, "Print JSON instead of the text worksheet");
   return {cmd, [st] {
-            const projection::SiteProjection sp = projection::projectSite(siteFrom(st->site));
+            std::vector<projection::SiteOverride> set;
+            for (const std::string& s : st->set)
+              set.push_back(projection::parseSiteOverride(s));
+            const projection::SiteProjection sp = projection::projectSite(siteFrom(st->site, set));
             // Everything is computed before anything is written.
             const std::string out =
                 st->json ? rtb::explainJson(sp).dump(2) + "\n" : rtb::explainText(sp);

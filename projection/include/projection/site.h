@@ -24,6 +24,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -71,16 +72,27 @@ struct Site {
 // designed it: each eye's frustum through the same projector's keystone.
 std::array<dvec3, 2> stereoEyes(const Site& site);
 
-// Parses and validates the form of a site (keys, types, ranges). `file` names the
-// source in errors. Throws InputError.
-Site parseSite(std::string_view text, const std::string& file);
+// A field of a site given on the command line (rtb explain --set viewer.eye=[0.3,-2,2.5]):
+// TABLE.KEY and a TOML value, put in place of (or beside) the file's before the site is read,
+// so that it gives exactly what editing the file gives. Errors in it name "--set TABLE.KEY".
+struct SiteOverride {
+  std::string key;   // "viewer.eye"
+  std::string value; // "[0.3, -2, 2.5]", TOML
+};
+// "TABLE.KEY=VALUE"; InputError naming "--set" when it is not of that form.
+SiteOverride parseSiteOverride(std::string_view argument);
+
+// Parses and validates the form of a site (keys, types, ranges), with the overrides in
+// place. `file` names the source in errors. Throws InputError.
+Site parseSite(std::string_view text, const std::string& file,
+               std::span<const SiteOverride> overrides = {});
 // Reads and parses a site file. Throws InputError (also for a missing file).
-Site loadSite(const std::string& path);
+Site loadSite(const std::string& path, std::span<const SiteOverride> overrides = {});
 
 // The default site, sites/gustavianum.toml, built into the library.
 inline constexpr std::string_view kDefaultSiteName = "sites/gustavianum.toml";
 std::string_view defaultSiteText();
-Site defaultSite();
+Site defaultSite(std::span<const SiteOverride> overrides = {});
 
 // Everything derived from a site.
 struct SiteProjection {

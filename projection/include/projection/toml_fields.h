@@ -22,6 +22,15 @@ using FieldLines = std::map<std::string, int, std::less<>>;
 
 int lineOfNode(const toml::node& n);
 
+// A value given on the command line (projection::SiteOverride) is parsed as a document of
+// its own whose source is "--set TABLE.KEY": its errors name that, not the file, and its
+// recorded line is kCommandLine.
+inline constexpr int kCommandLine = -1;
+bool fromCommandLine(const toml::node& n);
+// file:line: field: why, or "<command line>: --set TABLE.KEY: why" for such a value.
+[[noreturn]] void failAt(const std::string& file, const toml::node& n, const std::string& field,
+                         const std::string& why);
+
 // Reads a whole text file (readInputFile, at most kMaxTextFileBytes); InputError naming it
 // when it cannot.
 std::string readTextFile(const std::string& path, std::string_view what);
