@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <projection/keystone.h>
 #include <projection/site.h>
 
 #include "test_util.h"
@@ -74,6 +75,34 @@ TEST_CASE("rtb explain --json has the documented keys and the library's values",
       REQUIRE(j.at("clip_from_world")[i][c].get<double>() == sp.clipFromWorld[c][i]);
       REQUIRE(j.at("T")[i][c].get<double>() == sp.viewing.viewFromWorld[c][i]);
     }
+
+  // The worksheet by hand: the eye frame before the inverse, the corners in it, and the
+  // keystone from D, alpha, Dn and s, equal to the exact one up to Dn (the default site holds
+  // the paper's assumptions).
+  const Viewing& v = sp.viewing;
+  const std::vector<double> hunVP = numbers(j.at("eye_frame")[0]);
+  REQUIRE(hunVP == std::vector<double>{v.h.x, v.u.x, v.n.x, v.VP.x});
+  REQUIRE_THAT(numbers(j.at("corners_eye").at("C1")),
+               Catch::Approx(std::vector<double>{v.left, v.bottom, -v.d}).margin(1e-12));
+  REQUIRE_THAT(numbers(j.at("corners_eye").at("C2")),
+               Catch::Approx(std::vector<double>{v.right, v.bottom, -v.d}).margin(1e-12));
+  REQUIRE_THAT(numbers(j.at("corners_eye").at("C3")),
+               Catch::Approx(std::vector<double>{v.left, v.top, -v.d}).margin(1e-12));
+  const nlohmann::json& b = j.at("by_hand");
+  const dvec3 e = sp.projector->parameters().position -
+                  sp.keystone.paper.value_or(paperParameters(v, *sp.projector)).axisHit;
+  REQUIRE(b.at("D").get<double>() == Approx(glm::length(e)).epsilon(1e-14));
+  REQUIRE(b.at("Dn").get<double>() == Approx(2.0 * glm::length(e) / v.height).epsilon(1e-14));
+  const double sa = b.at("sin_alpha").get<double>(), ca = b.at("cos_alpha").get<double>();
+  REQUIRE(sa * sa + ca * ca == Approx(1.0).epsilon(1e-14));
+  for (int k : {0, 1, 3})
+    for (int c = 0; c < 4; ++c) {
+      INFO("row " << k << " column " << c);
+      REQUIRE(b.at("K_paper_over_Dn")[k][c].get<double>() ==
+              Approx(j.at("keystone")[k][c].get<double>()).margin(1e-12));
+    }
+  REQUIRE(b.at("paper_vs_exact").get<double>() < 1e-12);
+  REQUIRE(b.at("M").size() == 3);
 }
 
 TEST_CASE("rtb explain reads a site file given with --site", "[tools][explain]") {

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 #include <rtb/explain.h>
@@ -137,6 +139,84 @@ std::vector<Probe> probes(const SiteProjection& sp) {
   return out;
 }
 
+void matrix3(std::string& out, const dmat3& m) {
+  for (int r = 0; r < 3; ++r)
+    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} ]\n", m[0][r],
+                   m[1][r], m[2][r]);
+}
+
+void matrix4(std::string& out, const dmat4& m) {
+  for (int r = 0; r < 4; ++r) {
+    const dvec4 x = row(m, r);
+    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", x.x,
+                   x.y, x.z, x.w);
+  }
+}
+
+// The keystone as a student computes it (docs/projection.md, 3.1 to 3.3): D, alpha, Dn, s,
+// K_paper = diag(s) K14(Dn, alpha), K_exact = K_paper / Dn where the paper's assumptions
+// hold, and the exact homography G with M = G^-1.
+struct ByHand {
+  PaperParameters pp;
+  dvec3 fromAxisHit{0.0}; // PS - H
+  dmat4 paper{1.0}, paperOverDn{1.0};
+  dmat3 G{1.0}, M{1.0};
+  double paperVsExact = 0.0; // max |K_paper / Dn - K_exact| over the x, y, w rows
+};
+
+std::optional<ByHand> byHand(const SiteProjection& sp) {
+  if (!sp.projector)
+    return std::nullopt;
+  ByHand b;
+  try {
+    b.pp = paperParameters(sp.viewing, *sp.projector);
+    b.G = windowNdcFromProjectorNdc(sp.viewing, *sp.projector);
+    b.paper = computeKeystone(KeystoneMode::Paper, ZRow::Paper, sp.viewing, &*sp.projector).matrix;
+  } catch (const SetupError&) {
+    return std::nullopt; // a set-up the paper's matrix cannot be made for
+  }
+  b.fromAxisHit = sp.projector->parameters().position - b.pp.axisHit;
+  b.paperOverDn = b.paper / b.pp.Dn;
+  b.M = glm::inverse(b.G);
+  for (int c = 0; c < 3; ++c) // M's columns and rows are K's 0, 1 and 3
+    for (int r = 0; r < 3; ++r)
+      b.paperVsExact = std::max(
+          b.paperVsExact, std::abs(b.paperOverDn[c == 2 ? 3 : c][r == 2 ? 3 : r] - b.M[c][r]));
+  return b;
+}
+
+void keystoneByHand(std::string& out, const SiteProjection& sp) {
+  const std::optional<ByHand> b = byHand(sp);
+  if (!b)
+    return;
+  auto o = std::back_inserter(out);
+  const PaperParameters& pp = b->pp;
+  const Projector& p = sp.projector->parameters();
+  const dvec3 e = b->fromAxisHit;
+  fmt::format_to(o, "  the keystone by hand (H: where the optical axis meets the window plane):\n");
+  line(out, "H = PS + D o", vec(pp.axisHit));
+  line(out, "D = |PS - H| = sqrt(dx^2 + dy^2 + dz^2)",
+       fmt::format("sqrt({:.6f} + {:.6f} + {:.6f}) = {:.6f} m", e.x * e.x, e.y * e.y, e.z * e.z,
+                   pp.D));
+  line(out, "sin alpha = u . o", fmt::format("{:.6f}", pp.sinAlpha));
+  line(out, "cos alpha = sqrt(1 - sin^2 alpha)", fmt::format("{:.6f}", pp.cosAlpha));
+  line(out, "Dn = 2 D / height (D in half-heights)", fmt::format("{:.6f}", pp.Dn));
+  line(out, "rho = res_y / res_x", fmt::format("{:.6f}", double(p.resolution.y) / p.resolution.x));
+  line(out, "s = (width tau / D, height tau / (rho D))",
+       fmt::format("({:.6f}, {:.6f})", pp.scaleX, pp.scaleY));
+  fmt::format_to(o, "  K_paper = diag(s_x, s_y, 1, 1) K14(Dn, alpha), eq. (14) corrected, the "
+                    "paper's z row:\n");
+  matrix4(out, b->paper);
+  fmt::format_to(o,
+                 "  K_exact = K_paper / Dn where the paper's assumptions hold (x, y, w rows):\n");
+  matrix4(out, b->paperOverDn);
+  line(out, "  max |K_paper / Dn - M| (x, y, w rows)", fmt::format("{:.3g}", b->paperVsExact));
+  fmt::format_to(o, "  G = window NDC from projector NDC (3.3; last row 1 at the image centre):\n");
+  matrix3(out, b->G);
+  fmt::format_to(o, "  M = G^-1, the homography K applies to (x, y, w):\n");
+  matrix3(out, b->M);
+}
+
 } // namespace
 
 std::string explainText(const SiteProjection& sp) {
@@ -166,6 +246,17 @@ std::string explainText(const SiteProjection& sp) {
   line(out, "right  = (C2 - P) . h", fmt::format("{:.6f} m", v.right));
   line(out, "bottom = (C1 - P) . u", fmt::format("{:.6f} m", v.bottom));
   line(out, "top    = (C3 - P) . u", fmt::format("{:.6f} m", v.top));
+  // By hand: the eye frame before the inverse, and the corners in it.
+  const dmat4 eyeFrame = glm::inverse(v.viewFromWorld);
+  fmt::format_to(o, "  [h u n VP; 0 0 0 1] (the eye frame's axes and origin; T is its inverse)\n");
+  for (int r = 0; r < 4; ++r) {
+    const dvec4 x = row(eyeFrame, r);
+    fmt::format_to(o, "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", x.x, x.y, x.z, x.w);
+  }
+  for (const auto& [name, c] : {std::pair{"C1 in the eye frame = (left, bottom, -d)", v.C1},
+                                {"C2 in the eye frame = (right, bottom, -d)", v.C2},
+                                {"C3 in the eye frame = (left, top, -d)", v.C3}})
+    line(out, name, vec(dvec3(v.viewFromWorld * dvec4(c, 1.0))));
   if (v.explicitNear) {
     line(out, "near   (explicit, frustum.near)", fmt::format("{:.6f} m", v.near));
     line(out, "borders at near = (left..top) near / d",
@@ -186,9 +277,9 @@ std::string explainText(const SiteProjection& sp) {
     const Projector& p = pm.parameters();
     const FieldOfView f = pm.fieldOfView();
     line(out, "PS      position", vec(p.position));
-    line(out, "a       optical axis, towards look_at", vec(pm.axis()));
-    line(out, "r = a x up_hint (normalised)  image right", vec(pm.right()));
-    line(out, "v = r x a                     image up", vec(pm.up()));
+    line(out, "o       optical axis, towards look_at", vec(pm.axis()));
+    line(out, "i = o x up_hint (normalised)  image right", vec(pm.right()));
+    line(out, "j = i x o                     image up", vec(pm.up()));
     line(out, "throw ratio, lens shift",
          fmt::format("{:.6f}, ({:.6f}, {:.6f})", p.throwRatio, p.lensShift.x, p.lensShift.y));
     line(out, "resolution", fmt::format("{} x {} pixels", p.resolution.x, p.resolution.y));
@@ -219,6 +310,8 @@ std::string explainText(const SiteProjection& sp) {
            fmt::format("{:.6f}, {:.6f}", pp.scaleX, pp.scaleY));
     }
   }
+  if (sp.projector)
+    keystoneByHand(out, sp);
   fmt::format_to(o, "  z row: {}\n", zRowEquation(k.zRow));
   const DepthEffect& e = k.depth;
   line(out, "g = w'/w over the viewport", fmt::format("[{:.6f}, {:.6f}]", e.gMin, e.gMax));
@@ -309,6 +402,32 @@ ordered_json explainJson(const SiteProjection& sp) {
                   {"horizontal_tilt", pp.horizontalTilt},
                   {"roll_deg", pp.roll * 180.0 / 3.14159265358979323846},
                   {"lens_shift", json(pp.lensShift)}};
+  }
+  if (const std::optional<ByHand> b = byHand(sp)) {
+    auto rows3 = [](const dmat3& m) {
+      ordered_json a = ordered_json::array();
+      for (int r = 0; r < 3; ++r)
+        a.push_back({m[0][r], m[1][r], m[2][r]});
+      return a;
+    };
+    j["by_hand"] = {{"axis_hit", json(b->pp.axisHit)},
+                    {"D", b->pp.D},
+                    {"sin_alpha", b->pp.sinAlpha},
+                    {"cos_alpha", b->pp.cosAlpha},
+                    {"Dn", b->pp.Dn},
+                    {"s", json(dvec2(b->pp.scaleX, b->pp.scaleY))},
+                    {"K_paper", json(b->paper)},
+                    {"K_paper_over_Dn", json(b->paperOverDn)},
+                    {"paper_vs_exact", b->paperVsExact},
+                    {"G", rows3(b->G)},
+                    {"M", rows3(b->M)}};
+  }
+  {
+    const dmat4 eyeFrame = glm::inverse(v.viewFromWorld);
+    j["eye_frame"] = json(eyeFrame);
+    j["corners_eye"] = {{"C1", json(dvec3(v.viewFromWorld * dvec4(v.C1, 1.0)))},
+                        {"C2", json(dvec3(v.viewFromWorld * dvec4(v.C2, 1.0)))},
+                        {"C3", json(dvec3(v.viewFromWorld * dvec4(v.C3, 1.0)))}};
   }
   const DepthEffect& e = k.depth;
   j["keystone_depth"] = {
