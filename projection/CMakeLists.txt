@@ -8,6 +8,7 @@ add_library(projection
   src/viewing.cpp
   src/projector.cpp
   src/keystone.cpp
+  src/convention.cpp
   src/landing.cpp
   src/site.cpp
   src/input.cpp

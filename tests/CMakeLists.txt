@@ -11,6 +11,7 @@ add_executable(rtb_tests
   projection/projector_test.cpp
   projection/input_test.cpp
   projection/keystone_test.cpp
+  projection/convention_test.cpp
   projection/site_test.cpp
   projection/landing_test.cpp
   raster/fill_test.cpp

@@ -219,7 +219,7 @@ void keystoneByHand(std::string& out, const SiteProjection& sp) {
 
 } // namespace
 
-std::string explainText(const SiteProjection& sp) {
+std::string explainText(const SiteProjection& sp, Convention convention) {
   const Viewing& v = sp.viewing;
   const Keystone& k = sp.keystone;
   std::string out;
@@ -342,6 +342,17 @@ std::string explainText(const SiteProjection& sp) {
       "", v.clipFromView);
   matrix(out, "K = keystone (loaded first on GL_PROJECTION)", "", k.matrix);
   matrix(out, "clipFromWorld = K frustum T", "", sp.clipFromWorld);
+  if (convention != Convention::GL) {
+    const ConventionMatrices m = inConvention(sp, convention);
+    fmt::format_to(o,
+                   "\n  In the {} convention: NDC z {:g} at near, {:g} at far, y {}; the frustum's "
+                   "depth remapped, K's z row made for that range (docs/projection.md):\n",
+                   toString(convention), m.nearNdc, m.farNdc, m.yDown ? "down" : "up");
+    matrix(out, fmt::format("frustum ({})", toString(convention)), "", m.frustum);
+    matrix(out, fmt::format("K ({})", toString(convention)), "", m.keystone);
+    matrix(out, fmt::format("clipFromWorld ({}) = K frustum T", toString(convention)), "",
+           m.clipFromWorld);
+  }
 
   fmt::format_to(o, "\n6. Check: the window's corners through the matrices\n");
   fmt::format_to(o, "  {:<4} {:<36} {:<24} {:<24} {}\n", "", "world", "eye NDC (x, y)",
@@ -359,7 +370,7 @@ std::string explainText(const SiteProjection& sp) {
   return out;
 }
 
-ordered_json explainJson(const SiteProjection& sp) {
+ordered_json explainJson(const SiteProjection& sp, Convention convention) {
   const Viewing& v = sp.viewing;
   const Keystone& k = sp.keystone;
   ordered_json j;
@@ -388,7 +399,16 @@ ordered_json explainJson(const SiteProjection& sp) {
   j["T"] = json(v.viewFromWorld);
   j["frustum"] = json(v.clipFromView);
   j["keystone"] = json(k.matrix);
-  j["clip_from_world"] = json(sp.clipFromWorld);
+  const ConventionMatrices conv = inConvention(sp, convention);
+  j["convention"] = {{"name", std::string(toString(convention))},
+                     {"near_ndc", conv.nearNdc},
+                     {"far_ndc", conv.farNdc},
+                     {"y_down", conv.yDown}};
+  j["clip_from_world"] = json(conv.clipFromWorld);
+  if (convention != Convention::GL) {
+    j["frustum_in_convention"] = json(conv.frustum);
+    j["keystone_in_convention"] = json(conv.keystone);
+  }
   j["keystone_mode"] = std::string(toString(k.mode));
   j["z_row"] = std::string(toString(k.zRow));
   if (k.paper) {

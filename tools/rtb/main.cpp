@@ -183,6 +183,7 @@ Command addExplain(CLI::App& app) {
   struct State {
     std::string site;
     std::vector<std::string> set;
+    std::string convention = "gl";
     bool json = false;
   };
   auto st = std::make_shared<State>();
@@ -194,15 +195,21 @@ Command addExplain(CLI::App& app) {
                   "TABLE.KEY=VALUE: a site field, a TOML value, as if the file said it "
                   "(--set viewer.eye=[0.3,-2,2.5]); repeatable")
       ->allow_extra_args(false);
+  cmd->add_option("--convention", st->convention,
+                  "gl | d3d | vulkan | reversed-z: clip_from_world (and section 5) in that "
+                  "depth convention (default gl)")
+      ->check(CLI::IsMember({"gl", "d3d", "vulkan", "reversed-z"}));
   cmd->add_flag("--json", st->json, "Print JSON instead of the text worksheet");
   return {cmd, [st] {
+            const projection::Convention convention =
+                projection::parseConvention(st->convention).value();
             std::vector<projection::SiteOverride> set;
             for (const std::string& s : st->set)
               set.push_back(projection::parseSiteOverride(s));
             const projection::SiteProjection sp = projection::projectSite(siteFrom(st->site, set));
             // Everything is computed before anything is written.
-            const std::string out =
-                st->json ? rtb::explainJson(sp).dump(2) + "\n" : rtb::explainText(sp);
+            const std::string out = st->json ? rtb::explainJson(sp, convention).dump(2) + "\n"
+                                             : rtb::explainText(sp, convention);
             std::fwrite(out.data(), 1, out.size(), stdout);
             return 0;
           }};
