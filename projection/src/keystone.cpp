@@ -38,12 +38,26 @@ double distanceAtNdcZ(double z, double n, double f) {
   return 2.0 * f * n / denom;
 }
 
-void requireViewerSide(const Viewing& v, const ProjectorModel& p) {
+// The projector's height above the window plane, (position - C) . n: > 0 in front (the
+// viewer's side), < 0 behind it (rear projection, as on a CAVE wall); not in the plane.
+double projectorHeight(const Viewing& v, const ProjectorModel& p) {
   const double height = glm::dot(p.parameters().position - v.C, v.n);
+  if (!(std::abs(height) > 1e-9))
+    throw SetupError("projector.position",
+                     fmt::format("must not lie in the window plane ((position - window.centre) "
+                                 ". normal = {:.6g} m)",
+                                 height));
+  return height;
+}
+
+// The paper's matrix (eq. 14) is made for a projector on the viewer's side.
+void requireViewerSide(const Viewing& v, const ProjectorModel& p) {
+  const double height = projectorHeight(v, p);
   if (!(height > 0.0))
     throw SetupError("projector.position",
-                     fmt::format("must be on the viewer's side of the window plane "
-                                 "((position - window.centre) . normal = {:.6g} m; must be > 0)",
+                     fmt::format("must be on the viewer's side of the window plane for the "
+                                 "paper's matrix ((position - window.centre) . normal = {:.6g} m); "
+                                 "a rear projector needs keystone = \"exact\"",
                                  height));
 }
 
@@ -183,7 +197,7 @@ PaperParameters paperParameters(const Viewing& v, const ProjectorModel& p) {
 }
 
 dmat3 windowNdcFromProjectorNdc(const Viewing& v, const ProjectorModel& p) {
-  requireViewerSide(v, p);
+  const double height = projectorHeight(v, p); // either side: rear projection is mirrored
   const Projector& pr = p.parameters();
   // dir(x, y) = A (x, y, 1): the projector's lens model (projector.h).
   const double k = p.aspect() / pr.throwRatio;
@@ -199,8 +213,9 @@ dmat3 windowNdcFromProjectorNdc(const Viewing& v, const ProjectorModel& p) {
   const dmat3 S = mat3FromRows(dvec3(2.0 / v.width, 0.0, 0.0), dvec3(0.0, 2.0 / v.height, 0.0),
                                dvec3(0.0, 0.0, 1.0));
   dmat3 G = S * R * A;
-  const double centreWeight = row(G, 2).z; // n . dir(0, 0)
-  if (!(centreWeight < 0.0))
+  // n . dir(0, 0): towards the plane it is negative from the front, positive from behind.
+  const double centreWeight = row(G, 2).z;
+  if (!(centreWeight * height < 0.0))
     throw SetupError("projector.look_at",
                      "the projector looks away from the window plane: the centre of its image "
                      "never reaches it");

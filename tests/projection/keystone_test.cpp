@@ -220,11 +220,17 @@ TEST_CASE("set-ups whose keystone cannot work are rejected", "[projection][keyst
   };
   PaperGeometry g = paperGeometry(50.0, 3.0, 2.0);
   REQUIRE(fieldOf(g, KeystoneMode::Exact) == "(accepted)");
-  // Below the table.
-  PaperGeometry below = g;
-  below.projector.position.z = 0.5;
-  REQUIRE(fieldOf(below, KeystoneMode::Exact) == "projector.position");
+  // Below the table, looking up at it: rear projection, for the exact homography only.
+  PaperGeometry below = g; // the projector mirrored through the table's plane
+  below.projector.position.z = 2.0 * g.viewing.C.z - g.projector.position.z;
+  REQUIRE(fieldOf(below, KeystoneMode::Exact) == "(accepted)");
   REQUIRE(fieldOf(below, KeystoneMode::Paper) == "projector.position");
+  REQUIRE(fieldOf(below, KeystoneMode::PaperPrinted) == "projector.position");
+  // In the window plane.
+  PaperGeometry inPlane = g;
+  inPlane.projector.position.z = g.viewing.C.z;
+  inPlane.projector.lookAt = g.viewing.C - dvec3(0.0, 0.0, 0.5);
+  REQUIRE(fieldOf(inPlane, KeystoneMode::Exact) == "projector.position");
   // Looking up, away from the table.
   PaperGeometry away = g;
   away.projector.lookAt = g.projector.position + dvec3(0, 0, 1) + dvec3(0, 0.1, 0);
@@ -309,4 +315,27 @@ TEST_CASE("a rolled projector: every other assumption of the paper holds, the ro
   const Keystone exact =
       computeKeystone(KeystoneMode::Exact, std::nullopt, sp.viewing, &*sp.projector);
   REQUIRE(measureLanding(exact.matrix, sp.viewing, *sp.projector).maxMm < 1e-6);
+}
+
+TEST_CASE("rear projection: a projector behind the window lands its image, mirrored",
+          "[projection][keystone]") {
+  // A glass table lit from below, and the same projector mirrored above it.
+  for (const double side : {-1.0, 1.0}) {
+    Site s = defaultSite();
+    s.keystone = KeystoneMode::Exact;
+    const dvec3 c = s.viewing.window.centre;
+    s.projector->position = c + dvec3(0.1, -0.4, side * 2.8);
+    s.projector->lookAt = c;
+    s.projector->upHint = dvec3(0.0, 1.0, 0.0);
+    const SiteProjection sp = projectSite(s);
+    const LandingReport land = measureLanding(sp.keystone.matrix, sp.viewing, *sp.projector);
+    INFO((side < 0 ? "rear" : "front") << ": " << land.maxMm << " mm");
+    REQUIRE(land.withinBound());
+    REQUIRE(land.maxMm < 1e-6);
+    // From behind the image is seen mirrored: the homography's orientation flips.
+    const dmat3 G = windowNdcFromProjectorNdc(sp.viewing, *sp.projector);
+    const double det = glm::determinant(glm::dmat2(dvec2(G[0]), dvec2(G[1])));
+    REQUIRE((side < 0 ? det < 0.0 : det > 0.0));
+    REQUIRE(sp.keystone.depth.gMin > 0.0); // w' > 0 over the viewport
+  }
 }
