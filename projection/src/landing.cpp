@@ -101,13 +101,46 @@ DepthSweep depthSweep(const dmat4& K, const Viewing& v, const ProjectorModel& p)
 }
 
 double farUnboundedFraction(const dmat4& K, const Viewing& v, const ProjectorModel& p) {
+  // At projector NDC p, (q w', w') = G (p, 1) with G = M^-1; nothing is clipped as far where
+  // the NDC z that K sends to +1, z1 = (g - kz.x q.x - kz.y q.y - kz.w) / kz.z with g = 1 / w',
+  // is at or beyond that of an infinitely distant point, (f + n) / (f - n) (depthAt). With
+  // w' > 0 and kz.z > 0 that is L(p) = 1 - (kz.x, kz.y, kz.w + kz.z (f + n) / (f - n)) . G (p, 1)
+  // >= 0: a half-plane, so each row of pixel centres is counted as an interval, not pixel by
+  // pixel (a projector of 8192 x 8192 in rtb explain).
+  const dmat3 M(dvec3(K[0][0], K[0][1], K[0][3]), dvec3(K[1][0], K[1][1], K[1][3]),
+                dvec3(K[3][0], K[3][1], K[3][3]));
+  const dmat3 G = glm::inverse(M);
+  const dvec4 kz = row(K, 2);
+  if (!(kz.z > 0.0))
+    return 0.0; // analyseKeystone refuses such a z row
+  const double zInf = (v.far + v.near) / (v.far - v.near);
+  const dvec3 wRow = row(G, 2);
+  const dvec3 lRow = -(kz.x * row(G, 0) + kz.y * row(G, 1) + (kz.w + kz.z * zInf) * wRow);
   const int w = p.parameters().resolution.x, h = p.parameters().resolution.y;
+  // Pixel centre i of a row at NDC x0 + i dx.
+  const double x0 = p.pixelToNdc(dvec2(0.5, 0.5)).x, dx = p.pixelToNdc(dvec2(1.5, 0.5)).x - x0;
   size_t unbounded = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const auto a = depthAt(K, v, p.pixelToNdc(dvec2(i + 0.5, j + 0.5)));
-      unbounded += a && !std::isfinite(a->effectiveFar);
-    }
+  for (int j = 0; j < h; ++j) {
+    const double y = p.pixelToNdc(dvec2(0.5, j + 0.5)).y;
+    // a + b i >= 0 (L) and c + e i > 0 (w' > 0), i in [0, w).
+    double lo = 0.0, hi = double(w) - 1.0;
+    auto keep = [&](double a, double b, bool strict) {
+      if (b == 0.0) {
+        if (strict ? !(a > 0.0) : !(a >= 0.0))
+          hi = -1.0;
+        return;
+      }
+      const double t = -a / b;
+      if (b > 0.0)
+        lo = std::max(lo, strict ? std::floor(t) + 1.0 : std::ceil(t));
+      else
+        hi = std::min(hi, strict ? std::ceil(t) - 1.0 : std::floor(t));
+    };
+    keep(1.0 + lRow.x * x0 + lRow.y * y + lRow.z, lRow.x * dx, false);
+    keep(wRow.x * x0 + wRow.y * y + wRow.z, wRow.x * dx, true);
+    if (hi >= lo)
+      unbounded += static_cast<size_t>(hi - lo + 1.0);
+  }
   return double(unbounded) / (double(w) * double(h));
 }
 
