@@ -247,12 +247,8 @@ std::string explainText(const SiteProjection& sp, Convention convention) {
   line(out, "bottom = (C1 - P) . u", fmt::format("{:.6f} m", v.bottom));
   line(out, "top    = (C3 - P) . u", fmt::format("{:.6f} m", v.top));
   // By hand: the eye frame before the inverse, and the corners in it.
-  const dmat4 eyeFrame = glm::inverse(v.viewFromWorld);
   fmt::format_to(o, "  [h u n VP; 0 0 0 1] (the eye frame's axes and origin; T is its inverse)\n");
-  for (int r = 0; r < 4; ++r) {
-    const dvec4 x = row(eyeFrame, r);
-    fmt::format_to(o, "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", x.x, x.y, x.z, x.w);
-  }
+  matrix4(out, glm::inverse(v.viewFromWorld));
   for (const auto& [name, c] : {std::pair{"C1 in the eye frame = (left, bottom, -d)", v.C1},
                                 {"C2 in the eye frame = (right, bottom, -d)", v.C2},
                                 {"C3 in the eye frame = (left, top, -d)", v.C3}})
