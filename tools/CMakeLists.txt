@@ -11,6 +11,7 @@ add_library(rtb_commands STATIC
   rtb/lod.cpp
   rtb/sheet.cpp
   rtb/template.cpp
+  rtb/figure.cpp
   rtb/installation.cpp)
 target_include_directories(rtb_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_commands

@@ -240,6 +240,21 @@ void Canvas::text(const std::string& t, glm::dvec2 at, double size, Rgb c, doubl
   cairo_show_text(cr, t.c_str());
 }
 
+void Canvas::clip(const std::vector<glm::dvec2>& pts) {
+  cairo_save(impl_->cr);
+  if (!pts.empty()) {
+    impl_->moveTo(pts[0]);
+    for (size_t i = 1; i < pts.size(); ++i)
+      impl_->lineTo(pts[i]);
+    cairo_close_path(impl_->cr);
+  }
+  cairo_clip(impl_->cr);
+}
+
+void Canvas::unclip() {
+  cairo_restore(impl_->cr);
+}
+
 void Canvas::finish() {
   Impl& m = *impl_;
   if (m.finished)

@@ -21,6 +21,7 @@
 #include <rtb/bench.h>
 #include <rtb/crosscheck.h>
 #include <rtb/explain.h>
+#include <rtb/figure.h>
 #include <rtb/installation.h>
 #include <rtb/keystone.h>
 #include <rtb/lod.h>
@@ -465,6 +466,26 @@ Command addTemplate(CLI::App& app) {
           }};
 }
 
+Command addFigure(CLI::App& app) {
+  auto req = std::make_shared<rtb::FigureRequest>();
+  CLI::App* cmd = app.add_subcommand(
+      "figure",
+      "Figures of a site's set-up (overview, side view, pre-warp, depth) as SVG, PDF, PNG");
+  cmd->add_option("--site", req->site,
+                  "Site file (TOML); default: the built-in sites/gustavianum.toml");
+  cmd->add_option("--set", req->set,
+                  "TABLE.KEY=VALUE: a site field, as rtb explain --set takes it; repeatable")
+      ->allow_extra_args(false);
+  cmd->add_option("--out", req->out, "Output directory (default: out)");
+  cmd->add_option("--row", req->row,
+                  "Projector image row of the depth figure, 0 at the bottom (default: the middle)");
+  cmd->add_option("--dpi", req->dpi, "Resolution of the PNGs (default 150)");
+  return {cmd, [req] {
+            std::cout << rtb::runFigure(*req);
+            return 0;
+          }};
+}
+
 Command addInstallation(CLI::App& app) {
   struct State {
     rtb::InstallationRequest request;
@@ -573,9 +594,9 @@ int runReporting(const Command& c) {
 int main(int argc, char** argv) {
   CLI::App app{"rtb: software rasteriser research testbed", "rtb"};
   app.require_subcommand(1);
-  const Command commands[] = {
-      addExplain(app), addRender(app),  addCrosscheck(app), addBench(app),    addKeystone(app),
-      addTexture(app), addPhantom(app), addLod(app),        addTemplate(app), addInstallation(app)};
+  const Command commands[] = {addExplain(app),  addRender(app),  addCrosscheck(app),  addBench(app),
+                              addKeystone(app), addTexture(app), addPhantom(app),     addLod(app),
+                              addTemplate(app), addFigure(app),  addInstallation(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -54,6 +54,9 @@ public:
   // Text of `size` mm; anchor: 0 left, 0.5 centred, 1 right of (x, y) (the baseline).
   void text(const std::string& text, glm::dvec2 at, double size, Rgb colour = {}, double anchor = 0,
             bool bold = false);
+  // Draws only inside `polygon` until unclip() (nested clips intersect).
+  void clip(const std::vector<glm::dvec2>& polygon);
+  void unclip();
   // Writes the file (PNG; PDF and SVG are written as they are drawn) and closes it.
   // Throws std::runtime_error naming the path when cairo reports an error.
   void finish();
