@@ -39,6 +39,7 @@ add_executable(rtb_tests
   tools/lod_cli_test.cpp
   tools/template_cli_test.cpp
   tools/figure_test.cpp
+  tools/exercises_test.cpp
   tools/installation_cli_test.cpp)
 target_include_directories(rtb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtb_tests PRIVATE projection raster scene reference installation rtb_commands rtb_options

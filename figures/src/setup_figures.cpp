@@ -516,9 +516,9 @@ SetupFigure prewarp(const SiteProjection& sp) {
   const glm::ivec2 res = pm.parameters().resolution;
   f.values = {fmt::format("projector image {} x {} px", res.x, res.y),
               fmt::format("keystone = {}", projection::toString(sp.keystone.mode)),
-              fmt::format("window lit: {:.1f} %", 100.0 * projection::litFraction(v, pm)),
-              fmt::format("largest landing error {:.3f} mm", landing.maxMm),
-              fmt::format("= {:.3f} projector px", landing.maxPx)};
+              fmt::format("window lit = {:.1f} %", 100.0 * projection::litFraction(v, pm)),
+              fmt::format("landing error, max = {:.3f} mm", landing.maxMm),
+              fmt::format("landing error, max px = {:.3f} projector px", landing.maxPx)};
 
   f.draw = [=](Canvas& c) {
     title(c, f);

@@ -3,6 +3,7 @@
 #include <iterator>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <rtb/explain.h>
@@ -405,6 +406,15 @@ ordered_json explainJson(const SiteProjection& sp, Convention convention) {
     j["frustum_in_convention"] = json(conv.frustum);
     j["keystone_in_convention"] = json(conv.keystone);
   }
+  // The arrays glLoadMatrixd takes: m[4 c + r] = row r, column c.
+  auto gl = [](const dmat4& m) {
+    const auto a = glColumnMajor(m);
+    return ordered_json(std::vector<double>(a.begin(), a.end()));
+  };
+  j["gl_column_major"] = {{"T", gl(v.viewFromWorld)},
+                          {"frustum", gl(v.clipFromView)},
+                          {"keystone", gl(k.matrix)},
+                          {"clip_from_world", gl(conv.clipFromWorld)}};
   j["keystone_mode"] = std::string(toString(k.mode));
   j["z_row"] = std::string(toString(k.zRow));
   if (k.paper) {
