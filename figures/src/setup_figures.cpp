@@ -233,24 +233,19 @@ SetupFigure overview(const SiteProjection& sp) {
 
   f.draw = [=](Canvas& c) {
     title(c, f);
-    std::vector<dvec2> planePage;
-    for (const dvec3& p : planeCorners)
-      planePage.push_back(at(p));
-    c.polygon(planePage, kFaint, kGrey, 0.2);
-    if (lit) {
-      std::vector<dvec2> foot;
-      for (const dvec3& p : *lit)
-        foot.push_back(at(p));
+    auto onPage = [&at](const auto& world) {
+      std::vector<dvec2> out;
+      for (const dvec3& p : world)
+        out.push_back(at(p));
+      return out;
+    };
+    c.polygon(onPage(planeCorners), kFaint, kGrey, 0.2);
+    const std::vector<dvec2> foot = lit ? onPage(*lit) : std::vector<dvec2>{};
+    if (lit)
       c.polygon(foot, kFootprint, kFootprint, 0.1);
-    }
-    std::vector<dvec2> win;
-    for (const dvec3& p : window)
-      win.push_back(at(p));
+    const std::vector<dvec2> win = onPage(window);
     c.polygon(win, kWindow, kInk, 0.45);
     if (lit) {
-      std::vector<dvec2> foot;
-      for (const dvec3& p : *lit)
-        foot.push_back(at(p));
       c.polyline(foot, kProjector, 0.35, true);
       const dvec2 ps = at(sp.projector->parameters().position);
       for (const dvec2& q : foot)
@@ -454,6 +449,17 @@ std::vector<double> steps(int n) {
   return out;
 }
 
+// The boundary of [-1, 1]^2, counter-clockwise from (-1, -1), n points a side.
+std::vector<dvec2> squareBoundary(int n) {
+  const dvec2 corners[] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  std::vector<dvec2> out;
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < n; ++i)
+      out.push_back(corners[k] +
+                    (corners[(k + 1) % 4] - corners[k]) * (i / static_cast<double>(n)));
+  return out;
+}
+
 SetupFigure prewarp(const SiteProjection& sp) {
   const Viewing v = sp.viewing;
   const projection::ProjectorModel pm = *sp.projector;
@@ -520,6 +526,7 @@ SetupFigure prewarp(const SiteProjection& sp) {
               fmt::format("landing error, max = {:.3f} mm", landing.maxMm),
               fmt::format("landing error, max px = {:.3f} projector px", landing.maxPx)};
 
+  const std::vector<dvec2> square = squareBoundary(32);
   f.draw = [=](Canvas& c) {
     title(c, f);
     // Left: the frame the projector is given.
@@ -527,12 +534,9 @@ SetupFigure prewarp(const SiteProjection& sp) {
     c.polygon(frame, {1, 1, 1}, kInk, 0.4);
     c.clip(frame);
     std::vector<dvec2> outline;
-    for (const auto& [a, b] :
-         {std::pair{dvec2(-1, -1), dvec2(1, -1)}, std::pair{dvec2(1, -1), dvec2(1, 1)},
-          std::pair{dvec2(1, 1), dvec2(-1, 1)}, std::pair{dvec2(-1, 1), dvec2(-1, -1)}})
-      for (int i = 0; i < 32; ++i)
-        if (const auto w = warped(a + (b - a) * (i / 32.0)))
-          outline.push_back(image(*w));
+    for (const dvec2 q : square)
+      if (const auto w = warped(q))
+        outline.push_back(image(*w));
     c.polygon(outline, kWindow, kInk, 0.45);
     auto warpedLine = [&](dvec2 a, dvec2 b, Rgb colour, double width) {
       std::vector<dvec2> pts;
@@ -563,12 +567,9 @@ SetupFigure prewarp(const SiteProjection& sp) {
 
     // Right: the window plane, what the projector lights, and where the frame lands.
     std::vector<dvec2> foot;
-    for (const auto& [a, b] :
-         {std::pair{dvec2(-1, -1), dvec2(1, -1)}, std::pair{dvec2(1, -1), dvec2(1, 1)},
-          std::pair{dvec2(1, 1), dvec2(-1, 1)}, std::pair{dvec2(-1, 1), dvec2(-1, -1)}})
-      for (int i = 0; i < 32; ++i)
-        if (const auto l = lit(a + (b - a) * (i / 32.0)))
-          foot.push_back(table(onPlane(*l)));
+    for (const dvec2 q : square)
+      if (const auto l = lit(q))
+        foot.push_back(table(onPlane(*l)));
     const std::vector<dvec2> panel = rectangle(table(right.lo), table(right.hi));
     c.clip(panel);
     c.polygon(foot, kFootprint, kProjector, 0.35);
@@ -596,13 +597,10 @@ SetupFigure prewarp(const SiteProjection& sp) {
           kFrustum, 0.15);
     // The pre-warped window's outline, lit by the projector: where the frame lands.
     std::vector<dvec2> landed;
-    for (const auto& [a, b] :
-         {std::pair{dvec2(-1, -1), dvec2(1, -1)}, std::pair{dvec2(1, -1), dvec2(1, 1)},
-          std::pair{dvec2(1, 1), dvec2(-1, 1)}, std::pair{dvec2(-1, 1), dvec2(-1, -1)}})
-      for (int i = 0; i < 32; ++i)
-        if (const auto w = warped(a + (b - a) * (i / 32.0)))
-          if (const auto l = lit(*w))
-            landed.push_back(table(onPlane(*l)));
+    for (const dvec2 q : square)
+      if (const auto w = warped(q))
+        if (const auto l = lit(*w))
+          landed.push_back(table(onPlane(*l)));
     c.polyline(landed, kLanded, 0.35, true, 1.2);
     c.unclip();
     c.polyline(panel, kGrey, 0.2, true);
