@@ -11,6 +11,9 @@ Several CSVs (shards) are read as one. Writes into DIR:
   threads.png             ours' frame rate against threads, per ISA
   isa.png                 ours per ISA at the machine's cores
   tables.md               the tables of docs/benchmarks.md
+  machines.md             for a study's merged CSV (bench/slurm/merge.py: node and cpu columns):
+                          each machine's headline, ours beside llvmpipe; with several machines
+                          every plot above is made per machine, in DIR/<node>/
 Uses Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import argparse
@@ -90,6 +93,29 @@ def largest_threads(rows, backend):
     return max(ts) if ts else None
 
 
+def machine_of(r):
+    """The machine a row was measured on: its node and CPU (a study's merged CSV), or one
+    machine for a CSV of one run."""
+    return (r.get("node", ""), r.get("cpu", ""))
+
+
+def write_machines(rows, path):
+    """One line per machine: the headline (the paper's scene) side by side, ours and llvmpipe."""
+    lines = ["| node | CPU | rows | ours, ms (headline) | llvmpipe, ms | ratio |", "|---|---|---|---|---|---|"]
+    for m in sorted({machine_of(r) for r in rows}):
+        rs = [r for r in rows if machine_of(r) == m]
+        head = first_group(rs, lambda r: timing(r) and r["scene"] == "phantom"
+                           and r["features"] == "lambert+clip2+keystone" and r["width"] == 1024
+                           and r["height"] == 768, lambda r: (r["backend"], r["threads"]))
+        ours = max((r for r in head if r["backend"] == "ours"), key=lambda r: r["threads"], default=None)
+        lp = next((r for r in head if r["backend"] == "llvmpipe"), None)
+        ratio = f"{lp['ms_median'] / ours['ms_median']:.2f}" if ours and lp else "-"
+        lines.append(f"| {m[0] or '-'} | {m[1] or '-'} | {len(rs)} | {fmt_ms(ours) if ours else '-'} | "
+                     f"{fmt_ms(lp) if lp else '-'} | {ratio} |")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("csv", nargs="+")
@@ -97,6 +123,22 @@ def main():
     a = ap.parse_args()
     rows = read(a.csv)
     os.makedirs(a.out, exist_ok=True)
+    machines = sorted({machine_of(r) for r in rows})
+    if any(m != ("", "") for m in machines):
+        write_machines(rows, os.path.join(a.out, "machines.md"))
+    if len(machines) == 1:
+        plot_all(rows, a.out)
+        return 0
+    # Several machines (a study across a cluster): each its own plots, in a folder per node.
+    for m in machines:
+        sub = os.path.join(a.out, "".join(c if c.isalnum() or c in "-_." else "_" for c in m[0] or "unknown"))
+        os.makedirs(sub, exist_ok=True)
+        plot_all([r for r in rows if machine_of(r) == m], sub)
+    return 0
+
+
+def plot_all(rows, out):
+    """Every plot and table of one machine's rows into `out`."""
     n = max(r["threads"] for r in rows if r["backend"] == "ours")
     order = ["scalar", "sse4", "avx2", "avx512"]
     best = max((r["isa"] for r in rows if r["backend"] == "ours"), key=order.index)
@@ -123,7 +165,7 @@ def main():
             else:
                 ax.plot(*zip(*pts), marker=marker, color=COLORS[backend],
                         linestyle="-" if scene == "phantom" else "--", label=f"{backend}, {scene}")
-    finish(fig, ax, a.out, "mtri_vs_triangles.png", "triangles", "million triangles per second",
+    finish(fig, ax, out, "mtri_vs_triangles.png", "triangles", "million triangles per second",
            f"1024x768, Lambert, {n} threads (Embree: trace)")
 
     # Speed-up over llvmpipe.
@@ -135,7 +177,7 @@ def main():
         if pts:
             ax.plot(*zip(*pts), marker=marker, label=scene)
     ax.axhline(5, color="grey", linestyle=":", label="aim: 5x")
-    finish(fig, ax, a.out, "speedup_llvmpipe.png", "triangles", "llvmpipe ms / ours ms",
+    finish(fig, ax, out, "speedup_llvmpipe.png", "triangles", "llvmpipe ms / ours ms",
            f"ours' speed-up over llvmpipe (1024x768, Lambert, {n} threads)", logy=False)
 
     # ms per frame against resolution (the phantom, Lambert).
@@ -147,7 +189,7 @@ def main():
         pts = sorted((r["width"] * r["height"] / 1e6, r["ms_median"]) for r in res if r["backend"] == backend)
         if len(pts) > 1:
             ax.plot(*zip(*pts), marker="o", color=COLORS[backend], label=backend)
-    finish(fig, ax, a.out, "ms_vs_resolution.png", "megapixels (640x480 .. 3840x2160)",
+    finish(fig, ax, out, "ms_vs_resolution.png", "megapixels (640x480 .. 3840x2160)",
            "ms per frame", "the phantom (124,366 triangles), Lambert")
 
     # Threads and ISA (ours alone).
@@ -165,7 +207,7 @@ def main():
         ax.set_title(f"ours: thread scaling, {scene} ({tri:,} triangles)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-        save(fig, a.out, f"threads_{scene}.png")
+        save(fig, out, f"threads_{scene}.png")
     fig, ax = plt.subplots(figsize=(6, 4))
     width = 0.38
     for k, scene in enumerate(("phantom", "sphere")):
@@ -179,9 +221,9 @@ def main():
     ax.set_ylabel("million triangles per second")
     ax.set_title(f"ours per ISA, {n} threads, 1024x768, Lambert")
     ax.legend(fontsize=8)
-    save(fig, a.out, "isa.png")
-    write_tables(rows, n, os.path.join(a.out, "tables.md"))
-    return 0
+    save(fig, out, "isa.png")
+    write_tables(rows, n, os.path.join(out, "tables.md"))
+    return None
 
 
 def fmt_ms(r):

@@ -75,6 +75,15 @@ add_test(NAME "package: a project of its own builds against the installed rtb pa
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package -DCXX=${CMAKE_CXX_COMPILER}
                  -DFLAGS=${RTB_CONSUMER_FLAGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 
+# A benchmark study across a Slurm cluster, on a real single-node Slurm this test starts and
+# stops (bench/slurm/). It tests the scripts and the cluster's path, not the program's memory,
+# so it runs in the release build alone.
+if(NOT RTB_SANITIZE)
+  add_test(NAME "bench: a study as a Slurm job array on a real single-node cluster, merged into the rows of the shards"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/slurm_study_test.sh $<TARGET_FILE:rtb>
+                   ${PROJECT_SOURCE_DIR})
+endif()
+
 # The template window's own event path: the real X pointer under Xvfb (xdotool).
 add_test(NAME "installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installation/x11_pointer_test.sh $<TARGET_FILE:rtb>)
