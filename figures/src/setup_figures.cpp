@@ -401,10 +401,15 @@ std::optional<SetupFigure> sideView(const SiteProjection& sp) {
     c.polyline({pPS, foot}, kGrey, 0.3, false, 0.8);
     label(c, "-n", 0.5 * (pPS + foot), dvec2(-1, 0), kGrey, kSmall);
     const double r = 0.22 * glm::length(pH - pPS);
-    c.arcArrow(pPS, r, pageAngle(foot - pPS), pageAngle(pH - pPS), kProjector, 0.35);
-    const double mid = 0.5 * (pageAngle(foot - pPS) + pageAngle(pH - pPS)) * kPi / 180.0;
-    c.text("\u03b1", pPS + (r + 2.5) * dvec2(-std::sin(mid), std::cos(mid)) - dvec2(1, 1), kLabel,
-           kProjector);
+    // The arc from -n to the axis, the short way round (none for an untilted projector).
+    const double from = pageAngle(foot - pPS);
+    const double to = from + std::remainder(pageAngle(pH - pPS) - from, 360.0);
+    if (std::abs(to - from) > 0.5) {
+      c.arcArrow(pPS, r, from, to, kProjector, 0.35);
+      const double mid = 0.5 * (from + to) * kPi / 180.0;
+      c.text("\u03b1", pPS + (r + 2.5) * dvec2(-std::sin(mid), std::cos(mid)) - dvec2(1, 1), kLabel,
+             kProjector);
+    }
     // The optical axis, D, and on beyond H to F.
     c.polyline({pPS, pH}, kProjector, 0.5);
     const dvec2 side = glm::normalize(dvec2(-(pH - pPS).y, (pH - pPS).x));
@@ -414,7 +419,9 @@ std::optional<SetupFigure> sideView(const SiteProjection& sp) {
     // The triangle H, F, Y.
     c.polyline({pH, pY}, kInk, 0.5);
     c.polyline({pF, pY}, kInk, 0.35);
-    const dvec2 along = glm::normalize(pH - pF), acrossAxis = glm::normalize(pY - pF);
+    // Along the axis towards the projector, and across it towards Y (both from the pose, so
+    // that a projector with no tilt, F = H, still has them).
+    const dvec2 along = glm::normalize(pPS - pH), acrossAxis = glm::normalize(pY - pF);
     c.polyline({pF + 2.0 * along, pF + 2.0 * (along + acrossAxis), pF + 2.0 * acrossAxis}, kInk,
                0.25);
     label(c, "y", 0.5 * (pH + pY), dvec2(0, -1));
@@ -560,7 +567,7 @@ SetupFigure prewarp(const SiteProjection& sp) {
     for (const auto& [name, q] : corners)
       if (const auto w = warped(q)) {
         c.disc(image(*w), 0.7, kInk);
-        label(c, std::string(name) + "'", image(*w), *w - *warped({0, 0}));
+        label(c, std::string(name) + "'", image(*w), *w - warped({0, 0}).value_or(dvec2(0.0)));
       }
     c.text(fmt::format("the frame drawn: {} x {} projector pixels", res.x, res.y),
            {leftCentre.x, image({0, -1}).y - 5}, kSmall, kInk, 0.5);
