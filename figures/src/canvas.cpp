@@ -63,10 +63,21 @@ struct Canvas::Impl {
   cairo_surface_t* surface = nullptr;
   cairo_t* cr = nullptr;
   bool finished = false;
+  // Set when a non-finite coordinate or size was drawn: cairo would draw it silently (or
+  // not at all); finish() reports it instead.
+  bool nonFinite = false;
+  void note(glm::dvec2 p) { nonFinite = nonFinite || !std::isfinite(p.x) || !std::isfinite(p.y); }
+  void note(double x) { nonFinite = nonFinite || !std::isfinite(x); }
 
   // Sheet mm (y up) to the cairo user space (mm, y down).
-  void moveTo(glm::dvec2 p) const { cairo_move_to(cr, p.x, heightMm - p.y); }
-  void lineTo(glm::dvec2 p) const { cairo_line_to(cr, p.x, heightMm - p.y); }
+  void moveTo(glm::dvec2 p) {
+    note(p);
+    cairo_move_to(cr, p.x, heightMm - p.y);
+  }
+  void lineTo(glm::dvec2 p) {
+    note(p);
+    cairo_line_to(cr, p.x, heightMm - p.y);
+  }
   void colour(Rgb c) const { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
   void pen(double width, double dash) const {
     cairo_set_line_width(cr, width);
@@ -185,6 +196,8 @@ void Canvas::polygon(const std::vector<glm::dvec2>& pts, Rgb fill, Rgb stroke, d
 
 void Canvas::circle(glm::dvec2 c, double r, Rgb stroke, double width, double dash) {
   cairo_new_sub_path(impl_->cr);
+  impl_->note(c);
+  impl_->note(r);
   cairo_arc(impl_->cr, c.x, impl_->heightMm - c.y, r, 0, 2 * std::numbers::pi);
   impl_->colour(stroke);
   impl_->pen(width, dash);
@@ -193,6 +206,8 @@ void Canvas::circle(glm::dvec2 c, double r, Rgb stroke, double width, double das
 
 void Canvas::disc(glm::dvec2 c, double r, Rgb fill) {
   cairo_new_sub_path(impl_->cr);
+  impl_->note(c);
+  impl_->note(r);
   cairo_arc(impl_->cr, c.x, impl_->heightMm - c.y, r, 0, 2 * std::numbers::pi);
   impl_->colour(fill);
   cairo_fill(impl_->cr);
@@ -213,6 +228,8 @@ void Canvas::ring(glm::dvec2 c, double inner, double outer, Rgb fill) {
 
 void Canvas::arrow(glm::dvec2 from, glm::dvec2 to, Rgb c, double width, double head) {
   polyline({from, to}, c, width);
+  if (from == to)
+    return; // no direction to point in
   const glm::dvec2 d = glm::normalize(to - from), n(-d.y, d.x);
   polygon({to, to - head * d + 0.45 * head * n, to - head * d - 0.45 * head * n}, c, c, width);
 }
@@ -229,6 +246,7 @@ void Canvas::arcArrow(glm::dvec2 centre, double r, double fromDeg, double toDeg,
 
 void Canvas::text(const std::string& t, glm::dvec2 at, double size, Rgb c, double anchor,
                   bool bold) {
+  impl_->note(at);
   cairo_t* cr = impl_->cr;
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
                          bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
@@ -261,6 +279,9 @@ void Canvas::finish() {
     return;
   m.finished = true;
   check(cairo_status(m.cr), m.path);
+  if (m.nonFinite)
+    throw std::runtime_error(fmt::format("{}: a non-finite coordinate was drawn",
+                                         m.path.empty() ? "an image in memory" : m.path));
   if (m.path.empty()) // in memory
     return;
   if (m.format == Format::Png)

@@ -295,3 +295,34 @@ TEST_CASE(
   CHECK(eye.err.find("viewer.eye") != std::string::npos);
   CHECK(!fs::exists(none));
 }
+
+TEST_CASE("figures of unusual set-ups draw cleanly: a wall, an overhead and a rear projector, a "
+          "far one, lens shift, an explicit near",
+          "[figures]") {
+  const std::vector<std::vector<projection::SiteOverride>> sites = {
+      {{"window.normal", "[0,-1,0]"},
+       {"window.up", "[0,0,1]"},
+       {"window.centre", "[0,1,1.5]"},
+       {"projector.look_at", "[0,1,1.5]"},
+       {"viewer.eye", "[0.3,-2,1.7]"}},
+      {{"projector.position", "[0,0,3.4]"}, {"projector.up_hint", "[0,1,0]"}},
+      {{"projector.position", "[0,0,-6]"}, {"projector.up_hint", "[0,1,0]"}},
+      {{"projector.position", "[3000,-9000,9000]"}, {"projector.throw_ratio", "90"}},
+      {{"projector.lens_shift", "[0.3,0.5]"}},
+      {{"frustum.near", "1.0"}, {"frustum.far", "0.5"}}};
+  for (size_t k = 0; k < sites.size(); ++k) {
+    INFO("site " << k);
+    const auto all = figures::setupFigures(siteWith(sites[k]));
+    CHECK(all.size() == 4);
+    for (const figures::SetupFigure& f : all) {
+      INFO(f.name);
+      for (const figures::Mark& m : f.marks) {
+        INFO(m.label);
+        CHECK((std::isfinite(m.at.x) && std::isfinite(m.at.y)));
+      }
+      figures::Canvas c(f.sizeMm, 20);
+      f.draw(c);
+      CHECK_NOTHROW(c.finish()); // cairo's status: no NaN or bad path reached it
+    }
+  }
+}
