@@ -369,6 +369,126 @@ nlohmann::ordered_json machine() {
           {"embree_version", reference::embreeVersion()}};
 }
 
+std::vector<Group> amdahlGroups() {
+  std::vector<Group> g = headlineSweep();
+  g.push_back({"phantom", uint64_t(1) << 20, 1024, 768, "lambert", {}});
+  return g;
+}
+
+double Amdahl::projectMs(double cores) const {
+  double t = 0;
+  for (const AmdahlStage& s : stages)
+    t += s.serialMs + std::max(s.taskSumMs / cores, s.taskMaxMs);
+  return t;
+}
+
+double Amdahl::limitMs() const {
+  double t = 0;
+  for (const AmdahlStage& s : stages)
+    t += s.serialMs + s.taskMaxMs;
+  return t;
+}
+
+std::string Amdahl::text() const {
+  std::string out = fmt::format(
+      "{} ({} triangles, {}, {}x{}), ours on 1 thread ({}), profiled, median of {} frames:\n"
+      "  {:<16} {:>6} {:>10} {:>14} {:>13} {:>12}\n",
+      scene, triangles, features, width, height, isa, frames, "stage", "tasks", "serial ms",
+      "tasks' sum ms", "largest ms", "sum/largest");
+  for (const AmdahlStage& s : stages)
+    out += fmt::format("  {:<16} {:>6} {:>10.3f} {:>14.3f} {:>13.3f} {:>12.1f}\n", s.name, s.tasks,
+                       s.serialMs, s.taskSumMs, s.taskMaxMs,
+                       s.taskMaxMs > 0 ? s.taskSumMs / s.taskMaxMs : 0.0);
+  out += "  projected ms:";
+  for (int p : {1, 2, 4, 8, 16, 32, 64})
+    out += fmt::format("  {} {:.3f}", p, projectMs(p));
+  out += fmt::format("  (limit {:.3f}: at most {:.1f} x one core)\n", limitMs(),
+                     projectMs(1) / limitMs());
+  out +=
+      fmt::format("  measured, unprofiled: 1 thread {:.3f} ms, 2 threads {:.3f} ms ({:.2f} x; "
+                  "the model: {:.2f} x)",
+                  measured1Ms, measured2Ms, measured1Ms / measured2Ms, projectMs(1) / projectMs(2));
+  return out;
+}
+
+nlohmann::ordered_json Amdahl::json() const {
+  nlohmann::ordered_json st = nlohmann::ordered_json::array();
+  for (const AmdahlStage& s : stages)
+    st.push_back({{"stage", s.name},
+                  {"tasks", s.tasks},
+                  {"serial_ms", s.serialMs},
+                  {"task_sum_ms", s.taskSumMs},
+                  {"task_max_ms", s.taskMaxMs}});
+  nlohmann::ordered_json projected = nlohmann::ordered_json::object();
+  for (int p : {1, 2, 4, 8, 16, 32, 64})
+    projected[std::to_string(p)] = projectMs(p);
+  return {{"scene", scene},
+          {"triangles", triangles},
+          {"features", features},
+          {"width", width},
+          {"height", height},
+          {"isa", isa},
+          {"frames", frames},
+          {"stages", st},
+          {"projected_ms", projected},
+          {"limit_ms", limitMs()},
+          {"measured_1_thread_ms", measured1Ms},
+          {"measured_2_threads_ms", measured2Ms}};
+}
+
+Amdahl amdahl(const Group& g, const Options& o) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30); // as run() does: no page faults from freed blocks
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  const scene::FrameSpec f = frameOf(g, o.maxTriangles);
+  const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
+  raster::Framebuffer fb(f.width, f.height);
+  const raster::Isa isa = raster::bestIsa();
+  raster::Rasterizer profiled({.isa = isa, .threads = 1, .profile = true});
+  raster::Rasterizer one({.isa = isa, .threads = 1});
+  raster::Rasterizer two({.isa = isa, .threads = 2});
+  const char* names[] = {"vertex", "clip+setup+bin", "rasterise"};
+  std::vector<double> serial[3], sum[3], largest[3], ms1, ms2;
+  size_t tasks[3] = {};
+  // Rounds, as run(): each configuration one frame per round, after a pause and a lead-in.
+  for (int round = 0; round < o.warmup + o.frames; ++round) {
+    const bool timed = round >= o.warmup;
+    for (raster::Rasterizer* r : {&profiled, &one, &two}) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
+      for (int k = 0; k < o.leadIn; ++k)
+        r->draw(fb, draws, raster::ClearValues{});
+      const auto t0 = Clock::now();
+      const raster::FrameStats st = r->draw(fb, draws, raster::ClearValues{});
+      const double ms = msSince(t0);
+      if (!timed)
+        continue;
+      if (r == &one)
+        ms1.push_back(ms);
+      else if (r == &two)
+        ms2.push_back(ms);
+      else
+        for (size_t k = 0; k < 3; ++k) {
+          serial[k].push_back(st.profile[k].serialMs);
+          sum[k].push_back(st.profile[k].taskSumMs);
+          largest[k].push_back(st.profile[k].taskMaxMs);
+          tasks[k] = st.profile[k].tasks;
+        }
+    }
+  }
+  Amdahl a;
+  a.scene = g.scene;
+  a.features = g.features;
+  a.triangles = f.primitives();
+  a.width = f.width;
+  a.height = f.height;
+  a.frames = o.frames;
+  a.isa = std::string(raster::toString(isa));
+  for (size_t k = 0; k < 3; ++k)
+    a.stages.push_back({names[k], tasks[k], median(serial[k]), median(sum[k]), median(largest[k])});
+  a.measured1Ms = median(ms1);
+  a.measured2Ms = median(ms2);
+  return a;
+}
+
 Headline headline(const std::vector<Row>& rows) {
   Headline h;
   const Group g = headlineSweep().front();

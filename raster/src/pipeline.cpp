@@ -76,8 +76,30 @@ struct Rasterizer::Impl {
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
   std::vector<detail::ChunkBins> bins;
   size_t activeChunks = 0;
+  bool profile = false; // RasterOptions::profile
 
-  Impl(int threads, detail::Kernels k) : arena(threads), kernel(k) {}
+  Impl(int threads, detail::Kernels k, bool prof) : arena(threads), kernel(k), profile(prof) {}
+
+  // Times task i into taskMs[i] when profiling (taskMs is then sized to the tasks).
+  template <class F>
+  void task(std::vector<double>& taskMs, size_t i, F&& f) const {
+    if (!profile) {
+      f();
+      return;
+    }
+    const auto t0 = Clock::now();
+    f();
+    taskMs[i] = msSince(t0);
+  }
+  // The stage's profile from its tasks' times and its loop's wall time.
+  static void summarise(StageProfile& p, const std::vector<double>& taskMs, double loopMs) {
+    p.tasks = taskMs.size();
+    p.loopMs = loopMs;
+    for (double t : taskMs) {
+      p.taskSumMs += t;
+      p.taskMaxMs = std::max(p.taskMaxMs, t);
+    }
+  }
 
   // The phases of a frame (drawImpl), each over every draw call, in parallel inside.
   void transformVertices(std::span<const DrawCall> draws, const detail::Viewport& vp,
@@ -117,7 +139,7 @@ Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
     throw std::invalid_argument("tile size must be a multiple of 8 in [8, 256]");
   if (options_.threads == 0)
     options_.threads = tbb::info::default_concurrency();
-  impl_ = std::make_unique<Impl>(options_.threads, detail::kernels(options.isa));
+  impl_ = std::make_unique<Impl>(options_.threads, detail::kernels(options.isa), options.profile);
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -167,6 +189,11 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
     m.rasterizeTiles(fb, draws, grid, clear, stats); // -> pixels
     stats.ms.rasterize = msSince(t0);
   });
+  if (m.profile) {
+    const double stageMs[] = {stats.ms.vertex, stats.ms.clipSetupBin, stats.ms.rasterize};
+    for (size_t k = 0; k < 3; ++k)
+      stats.profile[k].serialMs = std::max(0.0, stageMs[k] - stats.profile[k].loopMs);
+  }
   return stats;
 }
 
@@ -195,10 +222,16 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     stats.submitted += d.indices.size() / 3;
   }
   // One parallel loop over the chunks of every draw.
+  std::vector<double> taskMs(profile ? vchunks.size() : 0);
+  const auto l0 = Clock::now();
   tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
-    const VertexChunk& ch = vchunks[c];
-    kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
+    task(taskMs, c, [&] {
+      const VertexChunk& ch = vchunks[c];
+      kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
+    });
   });
+  if (profile)
+    summarise(stats.profile[0], taskMs, msSince(l0));
 }
 
 // Clip, setup and bin, chunk by chunk of the submitted triangles, in one task each: the
@@ -226,23 +259,28 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
     bins.resize(nChunks);
   }
   std::vector<SetupCounts> setupCounts(nChunks);
+  std::vector<double> taskMs(profile ? nChunks : 0);
+  const auto l0 = Clock::now();
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, nChunks, 1),
       [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t c = range.begin(); c != range.end(); ++c) {
-          const Chunk& ch = chunks[c];
-          ClipOutput& part = clipParts[c];
-          part.clear();
-          part.draw = ch.draw;
-          clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
-          ChunkBins& b = bins[c];
-          b.pairs.clear();
-          setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c], b,
-                         setupCounts[c]);
-          b.sortByTile(tiles);
-        }
+        for (size_t c = range.begin(); c != range.end(); ++c)
+          task(taskMs, c, [&] {
+            const Chunk& ch = chunks[c];
+            ClipOutput& part = clipParts[c];
+            part.clear();
+            part.draw = ch.draw;
+            clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
+            ChunkBins& b = bins[c];
+            b.pairs.clear();
+            setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c], b,
+                           setupCounts[c]);
+            b.sortByTile(tiles);
+          });
       },
       tbb::simple_partitioner());
+  if (profile)
+    summarise(stats.profile[1], taskMs, msSince(l0));
   uint64_t culled = 0;
   for (size_t c = 0; c < nChunks; ++c) {
     stats.clipped += clipParts[c].needClipping;
@@ -262,9 +300,14 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
     const float l = glm::length(draws[di].state.lightDirection);
     lights[di] = l > 0.0f ? draws[di].state.lightDirection / l : glm::vec3(0.0f);
   }
+  std::vector<double> taskMs(profile ? tiles : 0);
+  const auto l0 = Clock::now();
   tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
-    written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights);
+    task(taskMs, tile,
+         [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
   });
+  if (profile)
+    summarise(stats.profile[2], taskMs, msSince(l0));
   for (uint64_t w : written)
     stats.pixelsShaded += w;
 }

@@ -178,6 +178,37 @@ TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile siz
       }
 }
 
+TEST_CASE("profiling a frame changes no pixel and counts the tasks the frame has",
+          "[raster][isa]") {
+  const int W = 200, H = 152;
+  Mesh mesh;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> p(-1.0f, 1.0f);
+  for (int i = 0; i < 9000; ++i) { // 3 chunks of 4096 triangles
+    const glm::vec3 c(p(rng), p(rng), -0.5f * p(rng));
+    mesh.triangle(c, c + glm::vec3(0.05f, 0.0f, 0.0f), c + glm::vec3(0.0f, 0.05f, 0.0f));
+  }
+  const std::vector<DrawCall> draws = {mesh.draw(glm::dmat4(1.0))};
+  for (int threads : {1, 2}) {
+    INFO(threads << " threads");
+    const Render plain = render(W, H, draws, {.threads = threads, .tileSize = 64});
+    const Render profiled =
+        render(W, H, draws, {.threads = threads, .tileSize = 64, .profile = true});
+    requireIdentical(plain.fb, profiled.fb);
+    for (const StageProfile& sp : plain.stats.profile)
+      CHECK(sp.tasks == 0); // nothing timed inside without the option
+    const StageProfile* st = profiled.stats.profile.data();
+    CHECK(st[0].tasks == 7);     // 27,000 vertices in chunks of 4096
+    CHECK(st[1].tasks == 3);     // 9,000 triangles in chunks of 4096
+    CHECK(st[2].tasks == 4 * 3); // 64-pixel tiles over 200 x 152
+    for (size_t k = 0; k < 3; ++k) {
+      CHECK(st[k].taskMaxMs <= st[k].taskSumMs);
+      CHECK(st[k].taskSumMs > 0);
+      CHECK(st[k].serialMs >= 0);
+    }
+  }
+}
+
 TEST_CASE("an ISA the CPU lacks, and bad options, are refused", "[raster][isa]") {
   REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = -1}), std::invalid_argument);
   REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = 1, .tileSize = 12}),

@@ -3,6 +3,7 @@
 // measured by the harness, never by tests.)
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -133,3 +134,31 @@ TEST_CASE("rtb bench --adaptive, tiny: the linen's levels, textured and not, our
   CHECK(triangles.size() >= 2); // the levels draw fewer triangles (capped: some coincide)
 }
 #endif
+
+TEST_CASE("rtb bench --amdahl, tiny: each stage's tasks and the projection to more cores",
+          "[tools][bench]") {
+  Scratch s;
+  const fs::path out = s.dir / "a";
+  const testutil::Run r = rtb("bench --amdahl" + kTiny + " --out \"" + out.string() + "\"");
+  INFO(r.out << r.err);
+  REQUIRE(r.exitCode == 0);
+  CHECK_THAT(r.out, Catch::Contains("projected ms:"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "amdahl.json"));
+  REQUIRE(j.at("groups").size() == 2); // the headline and the phantom at a million
+  for (const nlohmann::json& g : j.at("groups")) {
+    INFO(g.dump());
+    REQUIRE(g.at("stages").size() == 3);
+    CHECK(g.at("stages").at(2).at("tasks").get<size_t>() == 16 * 12); // 64-pixel tiles, 1024x768
+    double serialPlusLargest = 0, previous = std::numeric_limits<double>::infinity();
+    for (const nlohmann::json& st : g.at("stages"))
+      serialPlusLargest += st.at("serial_ms").get<double>() + st.at("task_max_ms").get<double>();
+    CHECK(g.at("limit_ms").get<double>() == Approx(serialPlusLargest));
+    for (const char* p : {"1", "2", "4", "8", "16", "32", "64"}) {
+      const double t = g.at("projected_ms").at(p).get<double>();
+      CHECK(t <= previous); // more cores never slower, in the model
+      CHECK(t >= g.at("limit_ms").get<double>() * (1 - 1e-12));
+      previous = t;
+    }
+    CHECK(g.at("measured_2_threads_ms").get<double>() > 0);
+  }
+}

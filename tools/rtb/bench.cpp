@@ -9,7 +9,8 @@
 namespace rtb {
 
 std::string runBench(const BenchRequest& req) {
-  std::vector<bench::Group> groups = req.sweep == "full"       ? bench::fullSweep()
+  std::vector<bench::Group> groups = req.sweep == "amdahl"     ? std::vector<bench::Group>{}
+                                     : req.sweep == "full"     ? bench::fullSweep()
                                      : req.sweep == "headline" ? bench::headlineSweep()
                                      : req.sweep == "adaptive" ? bench::adaptiveSweep()
                                                                : bench::quickSweep();
@@ -26,6 +27,23 @@ std::string runBench(const BenchRequest& req) {
   if (const char* p = std::getenv("RTB_BENCH_PAUSE_MS"))
     o.pauseMs = std::atoi(p);
   checkOutputDirectory(req.outDir); // before the sweep, not after it
+  if (req.sweep == "amdahl") {
+    nlohmann::ordered_json j = bench::machine();
+    j["frames"] = o.frames;
+    j["warmup"] = o.warmup;
+    j["max_triangles"] = o.maxTriangles;
+    j["groups"] = nlohmann::ordered_json::array();
+    std::string text = "rtb bench --amdahl: where more cores stop helping (docs/benchmarks.md)";
+    for (const bench::Group& g : bench::amdahlGroups()) {
+      const bench::Amdahl a = bench::amdahl(g, o);
+      j["groups"].push_back(a.json());
+      text.append("\n").append(a.text());
+    }
+    Outputs out(req.outDir);
+    std::ofstream(out.temp("amdahl.json")) << j.dump(2) << "\n";
+    out.commit();
+    return text + fmt::format("\nwrote {}/amdahl.json", req.outDir);
+  }
   const nlohmann::ordered_json machine = bench::machine();
   const std::vector<bench::Row> rows = bench::run(groups, o);
 

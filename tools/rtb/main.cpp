@@ -283,7 +283,8 @@ Command addCrosscheck(CLI::App& app) {
 Command addBench(CLI::App& app) {
   struct State {
     rtb::BenchRequest request;
-    bool quick = false, headline = false, full = false, adaptive = false, noProgress = false;
+    bool quick = false, headline = false, full = false, adaptive = false, amdahl = false,
+         noProgress = false;
     std::string shard;
   };
   auto st = std::make_shared<State>();
@@ -304,6 +305,13 @@ Command addBench(CLI::App& app) {
       ->excludes(quick)
       ->excludes(headline)
       ->excludes(full);
+  cmd->add_flag("--amdahl", st->amdahl,
+                "Where more cores stop helping: ours' stages on one thread, profiled, projected "
+                "to 2 .. 64 cores (amdahl.json)")
+      ->excludes(quick)
+      ->excludes(headline)
+      ->excludes(full)
+      ->excludes("--adaptive");
   cmd->add_option("--out", r.outDir, "Output directory (default: out/bench)");
   cmd->add_option("--frames", r.frames, "Timed frames per configuration")
       ->check(CLI::Range(1, 1000));
@@ -322,6 +330,7 @@ Command addBench(CLI::App& app) {
             req.sweep = st->full       ? "full"
                         : st->headline ? "headline"
                         : st->adaptive ? "adaptive"
+                        : st->amdahl   ? "amdahl"
                                        : "quick";
             if (!st->shard.empty()) {
               const auto in = parsePair(st->shard, '/', 0, kMaxShards);

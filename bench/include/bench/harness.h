@@ -83,6 +83,37 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& options,
 std::string csvHeader();
 std::string csvLine(const Row& row);
 
+// Where more cores would stop helping ours (docs/benchmarks.md, "More cores"): a group's
+// frame drawn by ours on one thread with RasterOptions::profile, each stage split into its
+// serial part and its parallel loop's tasks (medians over the timed frames), and the frame
+// time projected to p cores by
+//     T(p) = sum over the stages of  serial + max(task sum / p, largest task)
+// (Amdahl's law with each loop's granularity: no loop ends before its largest task). The
+// model is checked against the same frame drawn, unprofiled, on 1 and on 2 threads.
+struct AmdahlStage {
+  std::string name;
+  size_t tasks = 0;
+  double serialMs = 0, taskSumMs = 0, taskMaxMs = 0;
+};
+struct Amdahl {
+  std::string scene, features;
+  uint64_t triangles = 0;
+  int width = 0, height = 0, frames = 0;
+  std::string isa;
+  std::vector<AmdahlStage> stages;
+  double measured1Ms = 0, measured2Ms = 0; // unprofiled medians
+  double projectMs(double cores) const;
+  double limitMs() const; // T(infinity): every stage's serial part and largest task
+  std::string text() const;
+  nlohmann::ordered_json json() const;
+};
+// Measures `group`'s frame (its budget capped by options.maxTriangles) with options.warmup
+// and options.frames rounds.
+Amdahl amdahl(const Group& group, const Options& options);
+// The groups --amdahl measures: the headline (the paper's scene) and the phantom at a million
+// triangles, Lambert, 1024x768.
+std::vector<Group> amdahlGroups();
+
 // The machine: CPU model, cores, ISAs, Mesa (GL_RENDERER, GL_VERSION) and Embree versions.
 nlohmann::ordered_json machine();
 

@@ -9,6 +9,7 @@
 // tile size. Conventions: framebuffer.h and draw.h; the stages: docs/raster.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -32,6 +33,9 @@ struct RasterOptions {
   Isa isa = bestIsa();
   int threads = 0;   // 0: all hardware threads; at most kMaxThreads
   int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
+  // Times every task of each stage's parallel loop (FrameStats::profile), for the
+  // benchmark's projection to more cores (rtb bench --amdahl); off, nothing is timed inside.
+  bool profile = false;
 };
 
 // Milliseconds per stage. Clip, setup and bin run together, chunk by chunk, each triangle
@@ -40,6 +44,15 @@ struct RasterOptions {
 struct StageTimes {
   double vertex = 0, clipSetupBin = 0, rasterize = 0;
   double total() const { return vertex + clipSetupBin + rasterize; }
+};
+
+// What one stage's parallel loop did (RasterOptions::profile): its tasks (chunks of
+// vertices or triangles, or tiles: their number fixed by the frame, not the threads), their
+// summed and largest time, the loop's wall time, and the stage's time outside the loop (the
+// serial part: lists of chunks, buffers sized, counts summed).
+struct StageProfile {
+  size_t tasks = 0;
+  double taskSumMs = 0, taskMaxMs = 0, loopMs = 0, serialMs = 0;
 };
 
 struct FrameStats {
@@ -52,6 +65,8 @@ struct FrameStats {
   uint64_t clipped = 0;      // submitted triangles that needed real clipping
   uint64_t pixelsShaded = 0; // fragments that passed the depth test
   StageTimes ms;
+  // vertex, clip + setup + bin, rasterise; set only with RasterOptions::profile.
+  std::array<StageProfile, 3> profile{};
 };
 
 // Threads: a Rasterizer runs each draw in a tbb::task_arena of its own, of
