@@ -176,9 +176,10 @@ TEST_CASE("figure 3: the pre-warped window's corners are drawn at the projector 
   }
 }
 
-TEST_CASE("figure 4: depth along a projector line under each z row: near-exact keeps near at -1, "
-          "normalised clips nothing, paper clips; the same effective far as rtb keystone's sweep",
-          "[figures]") {
+TEST_CASE(
+    "figure 4: depth along a projector line under each z row: near-exact keeps near at -1, "
+    "normalised clips nothing, paper clips, and the same effective far as rtb keystone's sweep",
+    "[figures]") {
   const auto sp = siteWith({});
   const int width = sp.projector->parameters().resolution.x;
   const auto lines = figures::depthAlongColumn(sp, width / 2);
@@ -270,7 +271,7 @@ TEST_CASE("rtb figure writes every figure as SVG, PDF and PNG and prints what th
 }
 
 TEST_CASE(
-    "rtb figure: a site without a projector gets the overview alone; bad input writes nothing",
+    "rtb figure: a site without a projector gets the overview alone, and bad input writes nothing",
     "[tools][figures]") {
   Scratch s;
   std::string text(projection::defaultSiteText());
