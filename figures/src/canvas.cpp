@@ -59,7 +59,7 @@ std::string_view extensionOf(Format format) {
 struct Canvas::Impl {
   std::string path;
   Format format = Format::Png;
-  double heightMm = 0;
+  double heightMm = 0, widthMm = 0;
   cairo_surface_t* surface = nullptr;
   cairo_t* cr = nullptr;
   bool finished = false;
@@ -103,6 +103,7 @@ Canvas::Canvas(const std::string& path, Format format, glm::dvec2 sizeMm, double
   m.path = path;
   m.format = format;
   m.heightMm = sizeMm.y;
+  m.widthMm = sizeMm.x;
   double scale = kPointsPerMm;
   switch (format) {
   case Format::Pdf:
@@ -131,6 +132,7 @@ Canvas::Canvas(glm::dvec2 sizeMm, double dpi) : impl_(std::make_unique<Impl>()) 
   Impl& m = *impl_;
   m.format = Format::Png;
   m.heightMm = sizeMm.y;
+  m.widthMm = sizeMm.x;
   const double scale = dpi / 25.4;
   m.surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24,
                                          static_cast<int>(std::lround(sizeMm.x * scale)),
@@ -242,6 +244,20 @@ void Canvas::arcArrow(glm::dvec2 centre, double r, double fromDeg, double toDeg,
     pts.push_back(impl_->onCircle(centre, r, fromDeg + (toDeg - fromDeg) * i / n));
   polyline(pts, c, width);
   arrow(pts[pts.size() - 2], pts.back(), c, width);
+}
+
+glm::dvec2 Canvas::size() const {
+  return {impl_->widthMm, impl_->heightMm};
+}
+
+double Canvas::textWidth(const std::string& t, double size, bool bold) const {
+  cairo_t* cr = impl_->cr;
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, t.c_str(), &e);
+  return e.x_advance;
 }
 
 void Canvas::text(const std::string& t, glm::dvec2 at, double size, Rgb c, double anchor,

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 
 #include <figures/setup_figures.h>
 #include <fmt/format.h>
@@ -78,7 +79,11 @@ void label(Canvas& c, const std::string& text, dvec2 at, dvec2 away, Rgb colour 
   const double len = glm::length(away);
   const dvec2 d = len > 0 ? away / len : dvec2(1, 0);
   const dvec2 p = at + d * (1.2 + 0.35 * size) - dvec2(0, 0.35 * size);
-  c.text(text, p, size, colour, 0.5 - 0.5 * d.x);
+  // Kept on the page: its left end moved in where it would stick out.
+  const double w = c.textWidth(text, size);
+  const double left =
+      std::clamp(p.x - (0.5 - 0.5 * d.x) * w, 1.0, std::max(1.0, c.size().x - 1.0 - w));
+  c.text(text, {left, std::clamp(p.y, size, c.size().y - 1.0)}, size, colour, 0);
 }
 
 void title(Canvas& c, const SetupFigure& f) {
@@ -424,10 +429,15 @@ std::optional<SetupFigure> sideView(const SiteProjection& sp) {
     const dvec2 along = glm::normalize(pPS - pH), acrossAxis = glm::normalize(pY - pF);
     c.polyline({pF + 2.0 * along, pF + 2.0 * (along + acrossAxis), pF + 2.0 * acrossAxis}, kInk,
                0.25);
+    // F apart from H only where the projector tilts (y sin(alpha) drawn at least 1 mm).
+    const bool tilted = glm::length(pF - pH) >= 1.0;
     label(c, "y", 0.5 * (pH + pY), dvec2(0, -1));
-    label(c, "y sin \u03b1", 0.5 * (pH + pF), -acrossAxis, kInk, kSmall);
+    if (tilted)
+      label(c, "y sin \u03b1", 0.5 * (pH + pF), -acrossAxis, kInk, kSmall);
     label(c, "y cos \u03b1", 0.5 * (pF + pY), -along, kInk, kSmall);
     for (const auto& [name, p] : {std::pair{"H", pH}, std::pair{"Y", pY}, std::pair{"F", pF}}) {
+      if (std::string_view(name) == "F" && !tilted)
+        continue;
       c.disc(p, 0.7, kInk);
       label(c, name, p,
             p == pH   ? dvec2(-1, -1)

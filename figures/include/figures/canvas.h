@@ -51,6 +51,10 @@ public:
   // An arc (degrees counter-clockwise from the sheet's up) with an arrow head at its end.
   void arcArrow(glm::dvec2 centre, double radius, double fromDeg, double toDeg, Rgb colour,
                 double width);
+  // The page's size, mm.
+  glm::dvec2 size() const;
+  // How wide `text` is drawn at `size` mm, mm.
+  double textWidth(const std::string& text, double size, bool bold = false) const;
   // Text of `size` mm; anchor: 0 left, 0.5 centred, 1 right of (x, y) (the baseline).
   void text(const std::string& text, glm::dvec2 at, double size, Rgb colour = {}, double anchor = 0,
             bool bold = false);
