@@ -50,12 +50,13 @@ struct Run {
 };
 
 // Runs the rtb program with the arguments (a shell command line), capturing its output;
-// `env` (NAME=value ...) is set for it alone.
-inline Run rtb(const std::string& args, const std::string& env = "") {
+// `env` (NAME=value ...) is set for it alone; `cwd`, when given, is where it runs.
+inline Run rtb(const std::string& args, const std::string& env = "", const fs::path& cwd = {}) {
   Scratch s;
-  const std::string cmd = env + (env.empty() ? "" : " ") + "\"" + RTB_EXECUTABLE + "\" " + args +
-                          " >\"" + (s.dir / "stdout").string() + "\" 2>\"" +
-                          (s.dir / "stderr").string() + "\"";
+  const std::string cmd = (cwd.empty() ? "" : "cd \"" + cwd.string() + "\" && ") + env +
+                          (env.empty() ? "" : " ") + "\"" + RTB_EXECUTABLE + "\" " + args + " >\"" +
+                          (s.dir / "stdout").string() + "\" 2>\"" + (s.dir / "stderr").string() +
+                          "\"";
   const int status = std::system(cmd.c_str());
   Run r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

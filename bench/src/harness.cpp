@@ -242,14 +242,41 @@ std::vector<Group> shard(const std::vector<Group>& groups, int index, int count)
   return out;
 }
 
-std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
-                     const std::function<void(const Row&)>& onRow) {
-  // No backend pays page faults for memory it frees and takes again every frame: glibc
-  // would otherwise give large blocks back to the system at once (mmap / trim) and fault
-  // them in again on the next frame. llvmpipe allocates its scene per frame; with glibc's
-  // defaults its frame on the paper's scene measured about 3 times slower.
+namespace {
+
+// No backend pays page faults for memory it frees and takes again every frame: glibc would
+// otherwise give large blocks back to the system at once (mmap / trim) and fault them in
+// again on the next frame. llvmpipe allocates its scene per frame; with glibc's defaults its
+// frame on the paper's scene measured about 3 times slower.
+void keepFreedMemory() {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+}
+
+// One configuration's frame of a round, timed. Every configuration starts from a quiet
+// machine: the threads of the previous one (TBB's spinning workers, llvmpipe's rasteriser
+// threads) have gone to sleep. Then the lead-in frames wake its own threads, and the timed
+// frame follows at once, as in continuous rendering: after the pause alone, the second core
+// took so long to join that ours drew the paper's scene at one thread's speed (7.8 ms, not
+// 4.7).
+template <class Frame>
+double timedFrame(const Options& o, Frame&& frame) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
+  for (int k = 0; k < o.leadIn; ++k)
+    frame();
+  const auto t0 = Clock::now();
+  frame();
+  return msSince(t0);
+}
+
+// The core counts the Amdahl projection is given for.
+constexpr int kProjectedCores[] = {1, 2, 4, 8, 16, 32, 64};
+
+} // namespace
+
+std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
+                     const std::function<void(const Row&)>& onRow) {
+  keepFreedMemory();
   std::vector<Row> rows;
   const bool bar = o.progress && ::isatty(2);
   for (size_t gi = 0; gi < groups.size(); ++gi) {
@@ -295,17 +322,7 @@ std::vector<Row> run(const std::vector<Group>& groups, const Options& o,
     // Rounds: every configuration one frame per round.
     for (int round = 0; round < o.warmup + o.frames; ++round)
       for (Runner& r : runners) {
-        // Every configuration starts from a quiet machine: the threads of the previous one
-        // (TBB's spinning workers, llvmpipe's rasteriser threads) have gone to sleep. Then
-        // the lead-in frames wake its own threads, and the timed frame follows at once, as
-        // in continuous rendering: after the pause alone, the second core took so long to
-        // join that ours drew the paper's scene at one thread's speed (7.8 ms, not 4.7).
-        std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
-        for (int k = 0; k < o.leadIn; ++k)
-          r.frame();
-        const auto t0 = Clock::now();
-        r.frame();
-        const double ms = msSince(t0);
+        const double ms = timedFrame(o, r.frame);
         if (round >= o.warmup)
           r.ms.push_back(ms);
       }
@@ -400,7 +417,7 @@ std::string Amdahl::text() const {
                        s.serialMs, s.taskSumMs, s.taskMaxMs,
                        s.taskMaxMs > 0 ? s.taskSumMs / s.taskMaxMs : 0.0);
   out += "  projected ms:";
-  for (int p : {1, 2, 4, 8, 16, 32, 64})
+  for (int p : kProjectedCores)
     out += fmt::format("  {} {:.3f}", p, projectMs(p));
   out += fmt::format("  (limit {:.3f}: at most {:.1f} x one core)\n", limitMs(),
                      projectMs(1) / limitMs());
@@ -420,7 +437,7 @@ nlohmann::ordered_json Amdahl::json() const {
                   {"task_sum_ms", s.taskSumMs},
                   {"task_max_ms", s.taskMaxMs}});
   nlohmann::ordered_json projected = nlohmann::ordered_json::object();
-  for (int p : {1, 2, 4, 8, 16, 32, 64})
+  for (int p : kProjectedCores)
     projected[std::to_string(p)] = projectMs(p);
   return {{"scene", scene},
           {"triangles", triangles},
@@ -437,8 +454,7 @@ nlohmann::ordered_json Amdahl::json() const {
 }
 
 Amdahl amdahl(const Group& g, const Options& o) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30); // as run() does: no page faults from freed blocks
-  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  keepFreedMemory();
   const scene::FrameSpec f = frameOf(g, o.maxTriangles);
   const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
   raster::Framebuffer fb(f.width, f.height);
@@ -449,16 +465,12 @@ Amdahl amdahl(const Group& g, const Options& o) {
   const char* names[] = {"vertex", "clip+setup+bin", "rasterise"};
   std::vector<double> serial[3], sum[3], largest[3], ms1, ms2;
   size_t tasks[3] = {};
-  // Rounds, as run(): each configuration one frame per round, after a pause and a lead-in.
+  // Rounds, as run(): each configuration one frame per round.
   for (int round = 0; round < o.warmup + o.frames; ++round) {
     const bool timed = round >= o.warmup;
     for (raster::Rasterizer* r : {&profiled, &one, &two}) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
-      for (int k = 0; k < o.leadIn; ++k)
-        r->draw(fb, draws, raster::ClearValues{});
-      const auto t0 = Clock::now();
-      const raster::FrameStats st = r->draw(fb, draws, raster::ClearValues{});
-      const double ms = msSince(t0);
+      raster::FrameStats st; // the timed frame's, drawn last
+      const double ms = timedFrame(o, [&] { st = r->draw(fb, draws, raster::ClearValues{}); });
       if (!timed)
         continue;
       if (r == &one)

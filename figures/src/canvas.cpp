@@ -78,6 +78,15 @@ struct Canvas::Impl {
     note(p);
     cairo_line_to(cr, p.x, heightMm - p.y);
   }
+  // Selects the sans-serif font at `size` (mm) and returns how wide `t` is drawn in it.
+  double selectFont(const std::string& t, double size, bool bold) const {
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, t.c_str(), &e);
+    return e.x_advance;
+  }
   void colour(Rgb c) const { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
   void pen(double width, double dash) const {
     cairo_set_line_width(cr, width);
@@ -251,27 +260,16 @@ glm::dvec2 Canvas::size() const {
 }
 
 double Canvas::textWidth(const std::string& t, double size, bool bold) const {
-  cairo_t* cr = impl_->cr;
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, t.c_str(), &e);
-  return e.x_advance;
+  return impl_->selectFont(t, size, bold);
 }
 
 void Canvas::text(const std::string& t, glm::dvec2 at, double size, Rgb c, double anchor,
                   bool bold) {
   impl_->note(at);
-  cairo_t* cr = impl_->cr;
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, t.c_str(), &e);
+  const double width = impl_->selectFont(t, size, bold);
   impl_->colour(c);
-  cairo_move_to(cr, at.x - anchor * e.x_advance, impl_->heightMm - at.y);
-  cairo_show_text(cr, t.c_str());
+  cairo_move_to(impl_->cr, at.x - anchor * width, impl_->heightMm - at.y);
+  cairo_show_text(impl_->cr, t.c_str());
 }
 
 void Canvas::clip(const std::vector<glm::dvec2>& pts) {

@@ -122,12 +122,12 @@ std::optional<dvec3> axisHit(const Viewing& v, const projection::ProjectorModel&
 std::optional<std::array<dvec3, 4>> footprint(const Viewing& v,
                                               const projection::ProjectorModel& p) {
   std::array<dvec3, 4> out;
-  const dvec2 corners[] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-  for (int i = 0; i < 4; ++i) {
+  const std::vector<dvec2> corners = rectangle(dvec2(-1), dvec2(1));
+  for (size_t i = 0; i < 4; ++i) {
     const auto lit = p.litPoint(corners[i], projection::Plane{v.C, v.n});
     if (!lit)
       return std::nullopt;
-    out[static_cast<size_t>(i)] = *lit;
+    out[i] = *lit;
   }
   return out;
 }
@@ -468,9 +468,9 @@ std::vector<double> steps(int n) {
 
 // The boundary of [-1, 1]^2, counter-clockwise from (-1, -1), n points a side.
 std::vector<dvec2> squareBoundary(int n) {
-  const dvec2 corners[] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  const std::vector<dvec2> corners = rectangle(dvec2(-1), dvec2(1));
   std::vector<dvec2> out;
-  for (int k = 0; k < 4; ++k)
+  for (size_t k = 0; k < 4; ++k)
     for (int i = 0; i < n; ++i)
       out.push_back(corners[k] +
                     (corners[(k + 1) % 4] - corners[k]) * (i / static_cast<double>(n)));

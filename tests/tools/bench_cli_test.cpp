@@ -34,12 +34,17 @@ std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
 
 const std::string kTiny = " --frames 1 --warmup 0 --max-triangles 2000 --no-progress";
 
+// rtb bench with a sweep's flag, tiny, into `out`.
+testutil::Run tinyBench(const std::string& sweep, const fs::path& out) {
+  return rtb("bench " + sweep + kTiny + " --out \"" + out.string() + "\"");
+}
+
 } // namespace
 
 TEST_CASE("rtb bench --quick, tiny: the CSV and the machine report", "[tools][bench]") {
   Scratch s;
   const fs::path out = s.dir / "b";
-  const testutil::Run r = rtb("bench --quick" + kTiny + " --out \"" + out.string() + "\"");
+  const testutil::Run r = tinyBench("--quick", out);
   INFO(r.out << r.err);
   REQUIRE(r.exitCode == 0);
   const auto rows = readCsv(out / "bench.csv");
@@ -88,7 +93,7 @@ TEST_CASE("rtb bench --shard: the slices make the whole sweep", "[tools][bench]"
       sharded.insert(rows[k][0] + "," + rows[k][1] + "," + rows[k][3] + "x" + rows[k][4] + "," +
                      rows[k][5] + "," + rows[k][7] + "," + rows[k][13]);
   }
-  const testutil::Run whole = rtb("bench --quick" + kTiny + " --out \"" + out.string() + "\"");
+  const testutil::Run whole = tinyBench("--quick", out);
   REQUIRE(whole.exitCode == 0);
   std::multiset<std::string> all;
   const auto rows = readCsv(out / "bench.csv");
@@ -118,7 +123,7 @@ TEST_CASE("rtb bench --adaptive, tiny: the linen's levels, textured and not, our
           "[tools][bench]") {
   Scratch s;
   const fs::path out = s.dir / "b";
-  const testutil::Run r = rtb("bench --adaptive" + kTiny + " --out \"" + out.string() + "\"");
+  const testutil::Run r = tinyBench("--adaptive", out);
   INFO(r.out << r.err);
   REQUIRE(r.exitCode == 0);
   const auto rows = readCsv(out / "bench.csv");
@@ -139,7 +144,7 @@ TEST_CASE("rtb bench --amdahl, tiny: each stage's tasks and the projection to mo
           "[tools][bench]") {
   Scratch s;
   const fs::path out = s.dir / "a";
-  const testutil::Run r = rtb("bench --amdahl" + kTiny + " --out \"" + out.string() + "\"");
+  const testutil::Run r = tinyBench("--amdahl", out);
   INFO(r.out << r.err);
   REQUIRE(r.exitCode == 0);
   CHECK_THAT(r.out, Catch::Contains("projected ms:"));

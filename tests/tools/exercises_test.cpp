@@ -2,7 +2,6 @@
 // is run, and each value it states compared with what rtb prints (docs/exercises.md, at the
 // top, says how a line reads). The page cannot drift from the program.
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -12,7 +11,6 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
 #include "test_util.h"
 
@@ -131,11 +129,10 @@ TEST_CASE("docs/exercises.md: every answer is what rtb explain and rtb figure pr
     perExercise[c.exercise] += static_cast<int>(c.checks.size());
     // Run as the page says, in a directory of its own (rtb figure --out fig writes there).
     Scratch s;
-    const std::string cmd = "cd \"" + s.dir.string() + "\" && \"" + RTB_EXECUTABLE + "\" " +
-                            c.args + " >stdout 2>stderr";
-    const int status = std::system(cmd.c_str());
-    const int exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const std::string out = slurp(s.dir / "stdout"), err = slurp(s.dir / "stderr");
+    const testutil::Run run = testutil::rtb(c.args, "", s.dir);
+    const int exitCode = run.exitCode;
+    const std::string& out = run.out;
+    const std::string& err = run.err;
     INFO(err);
     const bool json = c.args.find("--json") != std::string::npos;
     nlohmann::json j;

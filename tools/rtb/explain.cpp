@@ -63,26 +63,34 @@ bool keepsClipped(const DepthEffect& e, const Viewing& v) {
   return e.effectiveNearMin < v.near * (1.0 - kSlack) || e.effectiveFarMax > v.far * (1.0 + kSlack);
 }
 
+void matrix3(std::string& out, const dmat3& m) {
+  for (int r = 0; r < 3; ++r)
+    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} ]\n", m[0][r],
+                   m[1][r], m[2][r]);
+}
+
+void matrix4(std::string& out, const dmat4& m) {
+  for (int r = 0; r < 4; ++r) {
+    const dvec4 x = row(m, r);
+    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", x.x,
+                   x.y, x.z, x.w);
+  }
+}
+
 void matrix(std::string& out, std::string_view title, std::string_view note, const dmat4& m) {
   auto o = std::back_inserter(out);
   fmt::format_to(o, "\n  {}\n", title);
   if (!note.empty())
     fmt::format_to(o, "  {}\n", note);
   fmt::format_to(o, "    mathematics (rows; p' = M p with column vectors):\n");
-  for (int r = 0; r < 4; ++r) {
-    const dvec4 v = row(m, r);
-    fmt::format_to(o, "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", v.x, v.y, v.z, v.w);
-  }
+  matrix4(out, m);
   fmt::format_to(o, "    GL column-major array (glLoadMatrixd / glMultMatrixd):\n      {{");
   const auto a = glColumnMajor(m);
   for (size_t i = 0; i < a.size(); ++i)
     fmt::format_to(o, "{}{:.10g}{}", i % 4 == 0 && i ? "\n        " : " ", a[i],
                    i + 1 < a.size() ? "," : " }\n");
   fmt::format_to(o, "    row-vector convention (p' = p M^T; the rows of M^T):\n");
-  for (int r = 0; r < 4; ++r) {
-    const dvec4 v = row(glm::transpose(m), r);
-    fmt::format_to(o, "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", v.x, v.y, v.z, v.w);
-  }
+  matrix4(out, glm::transpose(m));
 }
 
 std::string_view modeEquation(KeystoneMode m) {
@@ -138,20 +146,6 @@ std::vector<Probe> probes(const SiteProjection& sp) {
     out.push_back(pr);
   }
   return out;
-}
-
-void matrix3(std::string& out, const dmat3& m) {
-  for (int r = 0; r < 3; ++r)
-    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} ]\n", m[0][r],
-                   m[1][r], m[2][r]);
-}
-
-void matrix4(std::string& out, const dmat4& m) {
-  for (int r = 0; r < 4; ++r) {
-    const dvec4 x = row(m, r);
-    fmt::format_to(std::back_inserter(out), "      [ {:13.6f} {:13.6f} {:13.6f} {:13.6f} ]\n", x.x,
-                   x.y, x.z, x.w);
-  }
 }
 
 // The keystone as a student computes it (docs/projection.md, 3.1 to 3.3): D, alpha, Dn, s,
@@ -430,12 +424,6 @@ ordered_json explainJson(const SiteProjection& sp, Convention convention) {
                   {"lens_shift", json(pp.lensShift)}};
   }
   if (const std::optional<ByHand> b = byHand(sp)) {
-    auto rows3 = [](const dmat3& m) {
-      ordered_json a = ordered_json::array();
-      for (int r = 0; r < 3; ++r)
-        a.push_back({m[0][r], m[1][r], m[2][r]});
-      return a;
-    };
     j["by_hand"] = {{"axis_hit", json(b->pp.axisHit)},
                     {"D", b->pp.D},
                     {"sin_alpha", b->pp.sinAlpha},
@@ -445,8 +433,8 @@ ordered_json explainJson(const SiteProjection& sp, Convention convention) {
                     {"K_paper", json(b->paper)},
                     {"K_paper_over_Dn", json(b->paperOverDn)},
                     {"paper_vs_exact", b->paperVsExact},
-                    {"G", rows3(b->G)},
-                    {"M", rows3(b->M)}};
+                    {"G", rtb::jsonRows(b->G)},
+                    {"M", rtb::jsonRows(b->M)}};
   }
   {
     const dmat4 eyeFrame = glm::inverse(v.viewFromWorld);
