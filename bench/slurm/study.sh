@@ -20,7 +20,11 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 shards="" out="" rtb="$root/build/release/tools/rtb" wait=() extra="" bench=(--full)
-usage() { echo "study.sh: $1" >&2; echo "usage: study.sh --shards N --out DIR [--rtb PATH] [--wait] [--sbatch OPTIONS] [-- RTB BENCH OPTIONS]" >&2; exit 2; }
+# Bad usage: one line, exit 2.
+usage() {
+  echo "study.sh: $1 (usage: study.sh --shards N --out DIR [--rtb PATH] [--wait] [--sbatch OPTIONS] [-- RTB BENCH OPTIONS])" >&2
+  exit 2
+}
 while (($#)); do
   case "$1" in
   --shards) shards=${2:-}; shift 2 || usage "--shards needs a number" ;;

@@ -887,8 +887,8 @@ std::vector<SetupFigure> setupFigures(const SiteProjection& sp, const FigureOpti
   if (!sp.projector)
     return out;
   const int rows = sp.projector->parameters().resolution.y;
-  const int row = options.row < 0 ? rows / 2 : options.row;
-  if (row >= rows)
+  const int row = options.row.value_or(rows / 2);
+  if (row < 0 || row >= rows)
     throw projection::InputError(
         "<command line>", 0, "--row",
         fmt::format("must be a projector image row, 0 to {} (got {})", rows - 1, row));

@@ -75,6 +75,31 @@ fi
 grep -q "shards/1/node: missing" "$work/err" || fail "partial merge: $(cat "$work/err")"
 [ ! -e "$partial/bench.csv" ] || fail "a partial merge wrote bench.csv"
 
+# A shard whose machine.json is not JSON, and --shards 0: one line, exit 2, nothing written.
+cp "$study/shards/1/node" "$partial/shards/1/node"
+printf '{"cpu_model": ' > "$partial/shards/2/machine.json"
+status=0
+/usr/bin/python3 "$src/bench/slurm/merge.py" "$partial" --shards 3 2>"$work/err" || status=$?
+[ "$status" -eq 2 ] && grep -q "shards/2/machine.json: not JSON" "$work/err" ||
+  fail "malformed machine.json: exit $status, $(cat "$work/err")"
+status=0
+/usr/bin/python3 "$src/bench/slurm/merge.py" "$partial" --shards 0 2>"$work/err" || status=$?
+[ "$status" -eq 2 ] || fail "merge --shards 0: exit $status"
+[ ! -e "$partial/bench.csv" ] || fail "a refused merge wrote bench.csv"
+
+# study.sh's own bad options: one line, exit 2, no job submitted.
+x=$work/never
+for bad in "--shards abc --out $x" "--shards 0 --out $x" "--shards 5000 --out $x" \
+  "--shards 2 --out $x --bogus" "--shards 2" "--shards 2 --out $x --rtb $work/none" "--shards"; do
+  status=0
+  # shellcheck disable=SC2086 # the options, split as words
+  "$src/bench/slurm/study.sh" --rtb "$rtb" $bad >/dev/null 2>"$work/err" || status=$?
+  [ "$status" -eq 2 ] && [ "$(wc -l <"$work/err")" -eq 1 ] ||
+    fail "study.sh $bad: exit $status, $(cat "$work/err")"
+done
+[ ! -e "$x" ] || fail "a refused study made its directory"
+[ -z "$(squeue -h 2>/dev/null)" ] || fail "jobs left in the queue: $(squeue)"
+
 # plot.py groups by machine: the rows of a second (relabelled) node make a second machine.
 /usr/bin/python3 - "$study/bench.csv" "$work/two.csv" <<'PY'
 import sys

@@ -108,7 +108,8 @@ TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
   const fs::path out = s.dir / "b";
   for (const std::string& args :
        {std::string("--shard 2/2"), std::string("--shard 1"), std::string("--quick --full"),
-        std::string("--frames 0"), std::string("--lead-in -1")}) {
+        std::string("--frames 0"), std::string("--lead-in -1"), std::string("--amdahl --shard 0/2"),
+        std::string("--amdahl --full")}) {
     const testutil::Run r = rtb("bench " + args + " --out \"" + out.string() + "\"");
     INFO(args << ": " << r.err);
     CHECK(r.exitCode == 2);

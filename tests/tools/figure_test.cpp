@@ -1,6 +1,7 @@
 // The figures of the set-up (figures/setup_figures.h) held to the projection library: each
 // labelled point is drawn where the geometry puts it, computed here from the site's fields
 // or by the projector model, not by the figure's own code; and rtb figure as a user runs it.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -287,14 +288,31 @@ TEST_CASE(
   CHECK(!fs::exists(out / "side.svg"));
 
   const fs::path none = s.dir / "none";
-  const testutil::Run row = rtb("figure --row 768 --out \"" + none.string() + "\"");
-  CHECK(row.exitCode == 2);
-  CHECK(row.err.find("--row") != std::string::npos);
-  const testutil::Run eye =
-      rtb("figure --set viewer.eye=[0,0,0.5] --out \"" + none.string() + "\"");
-  CHECK(eye.exitCode == 2);
-  CHECK(eye.err.find("viewer.eye") != std::string::npos);
+  const std::string file = s.write("a_file", "kept\n");
+  const std::pair<std::string, std::string> bad[] = {
+      {"--row 768", "--row"},
+      {"--row -3", "--row"},
+      {"--row abc", "--row"},
+      {"--dpi 5", "--dpi"},
+      {"--dpi 2000", "--dpi"},
+      {"--set viewer.eye=[0,0,0.5]", "viewer.eye"},
+      {"--set viewer.eye", "--set"},
+      {"--site \"" + (s.dir / "missing.toml").string() + "\"", "missing.toml"}};
+  for (const auto& [args, names] : bad) {
+    INFO(args);
+    const testutil::Run b = rtb("figure " + args + " --out \"" + none.string() + "\"");
+    INFO(b.err);
+    CHECK(b.exitCode == 2);
+    CHECK(b.err.find(names) != std::string::npos);
+    CHECK(std::count(b.err.begin(), b.err.end(), '\n') == 1);
+    CHECK(b.out.empty());
+  }
   CHECK(!fs::exists(none));
+  // --out naming a file: refused, the file kept.
+  const testutil::Run onFile = rtb("figure --dpi 40 --out \"" + file + "\"");
+  CHECK(onFile.exitCode == 2);
+  CHECK(onFile.err.find("a_file") != std::string::npos);
+  CHECK(slurp(file) == "kept\n");
 }
 
 TEST_CASE("figures of unusual set-ups draw cleanly: a wall, an overhead and a rear projector, a "

@@ -2,6 +2,7 @@
 // PDF and PNG, and the numbers they show.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,7 @@ struct FigureRequest {
   std::string site;             // empty: the built-in site
   std::vector<std::string> set; // --set TABLE.KEY=VALUE overrides, as rtb explain takes them
   std::string out = "out";      // the directory the files go to
-  int row = -1;                 // the depth figure's projector row; -1: the middle
+  std::optional<int> row;       // the depth figure's projector row; none: the middle
   double dpi = 150;             // of the PNGs
 };
 

@@ -305,13 +305,15 @@ Command addBench(CLI::App& app) {
       ->excludes(quick)
       ->excludes(headline)
       ->excludes(full);
-  cmd->add_flag("--amdahl", st->amdahl,
-                "Where more cores stop helping: ours' stages on one thread, profiled, projected "
-                "to 2 .. 64 cores (amdahl.json)")
-      ->excludes(quick)
-      ->excludes(headline)
-      ->excludes(full)
-      ->excludes("--adaptive");
+  CLI::Option* amdahl =
+      cmd->add_flag(
+             "--amdahl", st->amdahl,
+             "Where more cores stop helping: ours' stages on one thread, profiled, projected "
+             "to 2 .. 64 cores (amdahl.json)")
+          ->excludes(quick)
+          ->excludes(headline)
+          ->excludes(full)
+          ->excludes("--adaptive");
   cmd->add_option("--out", r.outDir, "Output directory (default: out/bench)");
   cmd->add_option("--frames", r.frames, "Timed frames per configuration")
       ->check(CLI::Range(1, 1000));
@@ -323,7 +325,8 @@ Command addBench(CLI::App& app) {
       ->check(CLI::Range(0, 100));
   cmd->add_option("--max-triangles", r.maxTriangles, "Cap every triangle budget (small runs)")
       ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
-  cmd->add_option("--shard", st->shard, "Run slice i of n of the sweep (i/n, 0 <= i < n)");
+  cmd->add_option("--shard", st->shard, "Run slice i of n of the sweep (i/n, 0 <= i < n)")
+      ->excludes(amdahl); // --amdahl measures two frames, not a sweep to slice
   cmd->add_flag("--no-progress", st->noProgress, "No progress bar");
   return {cmd, [st] {
             rtb::BenchRequest& req = st->request;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,7 +49,8 @@ struct SetupFigure {
 };
 
 struct FigureOptions {
-  int row = -1; // the projector image row (0 at the bottom) of the depth figure; -1: the middle
+  std::optional<int>
+      row; // the projector image row (0 at the bottom) of the depth figure; none: the middle
 };
 
 // One line of projector pixels (a row or a column) under one z row (the depth figure's
