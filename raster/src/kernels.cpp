@@ -1,14 +1,15 @@
 // The rasteriser's SIMD kernels, compiled once per Highway target by foreach_target:
 // HWY_SCALAR (the one-lane reference), SSE4, AVX2 and AVX3 (AVX-512). The sources are
-// the stage files vertex-inl.h, rasterize-inl.h, depth-inl.h and shade-inl.h. CMake sets
-// HWY_BROKEN_EMU128 so that the portable baseline is always the one-lane HWY_SCALAR,
-// whatever the compiler, and leaves SSSE3 out.
+// the stage files vertex-inl.h, setup-inl.h, rasterize-inl.h, depth-inl.h and shade-inl.h. CMake
+// sets HWY_BROKEN_EMU128 so that the portable baseline is always the one-lane HWY_SCALAR, whatever
+// the compiler, and leaves SSSE3 out.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels.cpp"
 #include <hwy/foreach_target.h> // IWYU pragma: keep
 #include <hwy/highway.h>
 
 #include "rasterize-inl.h"
+#include "setup-inl.h"
 #include "vertex-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -24,6 +25,12 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
   transformVerticesImpl(draw, vp, first, last, out);
 }
 
+void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
+                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
+                    ChunkBins& bins, SetupCounts& counts) {
+  setupTrianglesImpl(in, draw, v, vp, grid, out, bins, counts);
+}
+
 } // namespace raster::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -36,19 +43,19 @@ Kernels kernels(Isa isa) {
   switch (isa) {
 #if HWY_TARGETS & HWY_SCALAR
   case Isa::Scalar:
-    return {&N_SCALAR::transformVertices, &N_SCALAR::rasterizeTriangle};
+    return {&N_SCALAR::transformVertices, &N_SCALAR::setupTriangles, &N_SCALAR::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_SSE4
   case Isa::Sse4:
-    return {&N_SSE4::transformVertices, &N_SSE4::rasterizeTriangle};
+    return {&N_SSE4::transformVertices, &N_SSE4::setupTriangles, &N_SSE4::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX2
   case Isa::Avx2:
-    return {&N_AVX2::transformVertices, &N_AVX2::rasterizeTriangle};
+    return {&N_AVX2::transformVertices, &N_AVX2::setupTriangles, &N_AVX2::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX3
   case Isa::Avx512:
-    return {&N_AVX3::transformVertices, &N_AVX3::rasterizeTriangle};
+    return {&N_AVX3::transformVertices, &N_AVX3::setupTriangles, &N_AVX3::rasterizeTriangle};
 #endif
   default:
     break;

@@ -273,8 +273,8 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
             clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
             ChunkBins& b = bins[c];
             b.pairs.clear();
-            setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c], b,
-                           setupCounts[c]);
+            kernel.setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c],
+                                  b, setupCounts[c]);
             b.sortByTile(tiles);
           });
       },

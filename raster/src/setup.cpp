@@ -4,12 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
-#include <hwy/cache_control.h>
-
 #include "stages.h"
 
 namespace raster::detail {
@@ -106,27 +100,15 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
   return true;
 }
 
-// Stores a set-up record without reading its cache lines first (SSE2 non-temporal
-// stores where the compiler targets it, a plain copy elsewhere). Not Highway's Stream:
-// that is an op of a SIMD target, and setup is compiled once for the baseline, whose
-// Highway target (EMU128) stores plainly.
-void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
-#if defined(__SSE2__)
-  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
-  const __m128i* from = reinterpret_cast<const __m128i*>(&s);
-  __m128i* to = reinterpret_cast<__m128i*>(&dst);
-  for (size_t k = 0; k < sizeof(TriangleSetup) / 16; ++k)
-    _mm_stream_si128(to + k, _mm_loadu_si128(from + k));
-#else
-  dst = s;
-#endif
-}
-
-void streamingDone() {
-  hwy::FlushStream(); // the records are visible to the other threads once the task ends
-}
-
 } // namespace
+
+bool setupClipped(const ClippedTriangle& c, bool cullBackFaces, const Viewport& vp,
+                  TriangleSetup& s, SetupCounts& counts) {
+  const glm::i32vec2 xy[3] = {c.v[0].XY, c.v[1].XY, c.v[2].XY};
+  return setupOne(
+      xy, [&](int k) { return glm::dvec2(c.v[k].z, c.v[k].invW); }, c.bary, cullBackFaces, vp, s,
+      counts);
+}
 
 void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
                     const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
@@ -144,11 +126,7 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
       kept = setupOne(
           xy, [&](int k) { return v.windowZW[idx[k]]; }, kCornerBary, cull, vp, s, counts);
     } else {
-      const ClippedTriangle& c = in.clipped[r.clipped];
-      const glm::i32vec2 xy[3] = {c.v[0].XY, c.v[1].XY, c.v[2].XY};
-      kept = setupOne(
-          xy, [&](int k) { return glm::dvec2(c.v[k].z, c.v[k].invW); }, c.bary, cull, vp, s,
-          counts);
+      kept = setupClipped(in.clipped[r.clipped], cull, vp, s, counts);
     }
     if (!kept)
       continue;

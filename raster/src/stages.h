@@ -8,7 +8,12 @@
 #include <span>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/glm.hpp>
+#include <hwy/cache_control.h>
 
 #include <raster/draw.h>
 #include <raster/framebuffer.h>
@@ -179,9 +184,39 @@ inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& 
 // out. out holds the set-up records, indexed by the bins (it only grows: its size is a
 // high-water mark, not the count; the records are written with non-temporal stores,
 // which do not first fetch the lines that the other cores read in the last frame).
+// This is the plain statement, one triangle at a time (setup.cpp); the pipeline runs the
+// kernel of its SIMD target (setup-inl.h), which gives the same records and bins.
 void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
                     const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
                     ChunkBins& bins, SetupCounts& counts);
+using SetupTrianglesFn = void (*)(const ClipOutput& in, const DrawCall& draw,
+                                  const TransformedVertices& v, const Viewport& vp,
+                                  const TileGrid& grid, std::vector<TriangleSetup>& out,
+                                  ChunkBins& bins, SetupCounts& counts);
+
+// Sets up one triangle that the clipper made (all but s.triangle); false when it is culled
+// (counted) or covers no pixel centre.
+bool setupClipped(const ClippedTriangle& c, bool cullBackFaces, const Viewport& vp,
+                  TriangleSetup& s, SetupCounts& counts);
+
+// Stores a set-up record without reading its cache lines first (SSE2 non-temporal
+// stores where the compiler targets it, a plain copy elsewhere); streamingDone() after
+// the last. Not Highway's Stream: that is an op of a SIMD target, and the records are
+// written the same way by every target's setup.
+inline void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
+#if defined(__SSE2__)
+  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
+  const __m128i* from = reinterpret_cast<const __m128i*>(&s);
+  __m128i* to = reinterpret_cast<__m128i*>(&dst);
+  for (size_t k = 0; k < sizeof(TriangleSetup) / 16; ++k)
+    _mm_stream_si128(to + k, _mm_loadu_si128(from + k));
+#else
+  dst = s;
+#endif
+}
+inline void streamingDone() {
+  hwy::FlushStream(); // the records are visible to the other threads once the task ends
+}
 
 // rasterise -> depth -> shade, per tile: one Highway kernel per SIMD target.
 struct ShadeInputs {
@@ -207,6 +242,7 @@ using RasterizeTriangleFn = uint64_t (*)(const TriangleSetup& tri, const ShadeIn
 // The kernels of one SIMD target.
 struct Kernels {
   TransformVerticesFn transformVertices;
+  SetupTrianglesFn setupTriangles;
   RasterizeTriangleFn rasterizeTriangle;
 };
 Kernels kernels(Isa isa);

@@ -179,3 +179,121 @@ TEST_CASE("a chunk's bins: each tile's indices in binning order, the memory that
   for (size_t t = 0; t < 4; ++t)
     REQUIRE(bins.tile(t).empty());
 }
+
+namespace {
+
+bool sameRecord(const TriangleSetup& a, const TriangleSetup& b) {
+  bool same = a.minX == b.minX && a.minY == b.minY && a.maxX == b.maxX && a.maxY == b.maxY &&
+              a.triangle == b.triangle;
+  for (int k = 0; k < 3; ++k) {
+    same &= a.A[k] == b.A[k] && a.B[k] == b.B[k] && a.K[k] == b.K[k];
+    same &= std::bit_cast<uint32_t>(a.depth[k]) == std::bit_cast<uint32_t>(b.depth[k]);
+    same &= std::bit_cast<uint32_t>(a.invW[k]) == std::bit_cast<uint32_t>(b.invW[k]);
+    for (int p = 0; p < 2; ++p)
+      same &=
+          std::bit_cast<uint32_t>(a.baryOverW[p][k]) == std::bit_cast<uint32_t>(b.baryOverW[p][k]);
+  }
+  return same;
+}
+
+} // namespace
+
+TEST_CASE("the setup stage's SIMD kernels give the plain setup's records, bins and counts bit for "
+          "bit",
+          "[raster][isa]") {
+  // Window vertices as the vertex stage leaves them: snapped positions over the target, its
+  // guard band and the sub-pixel extremes, depths and 1 / w of every size; triangles of a
+  // pixel or less, of a few pixels and spanning tiles, degenerate ones, both facings, and the
+  // clipper's triangles among them at every lane position.
+  std::mt19937 rng(11);
+  const Viewport vp = makeViewport(1024, 768);
+  const TileGrid grid = makeTileGrid(64, 1024, 768);
+  TransformedVertices tv;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto addVertex = [&](int32_t x, int32_t y) {
+    tv.windowXY.emplace_back(x, y);
+    tv.windowZW.emplace_back(unit(rng), std::ldexp(0.5 + unit(rng), int(rng() % 40) - 20));
+    return static_cast<uint32_t>(tv.windowXY.size() - 1);
+  };
+  DrawCall d;
+  std::vector<uint32_t> indices;
+  std::uniform_int_distribution<int32_t> screen(-2000 * kSubPixels, 3000 * kSubPixels);
+  constexpr int32_t kExtreme = 1 << 23;
+  for (int t = 0; t < 6000; ++t) {
+    const int kind = static_cast<int>(rng() % 6);
+    const int32_t cx = screen(rng) / 3 + 300 * kSubPixels, cy = screen(rng) / 3 + 200 * kSubPixels;
+    const int32_t r = kind == 0   ? 1 + int32_t(rng() % kSubPixels)       // a pixel or less
+                      : kind == 1 ? int32_t(rng() % (6 * kSubPixels)) + 1 // a few pixels
+                      : kind == 2 ? int32_t(rng() % (300 * kSubPixels)) + 1
+                                  : 0;
+    uint32_t v[3];
+    for (int k = 0; k < 3; ++k) {
+      if (kind == 3) // the guard band's extremes
+        v[k] = addVertex(rng() % 2 ? kExtreme : -kExtreme, rng() % 2 ? kExtreme : -kExtreme);
+      else if (kind == 4) // degenerate: on a line
+        v[k] = addVertex(cx + k * 37, cy + k * 11);
+      else if (kind == 5) // shared vertices: an earlier triangle's
+        v[k] = indices.empty() ? addVertex(cx, cy) : indices[rng() % indices.size()];
+      else
+        v[k] =
+            addVertex(cx + int32_t(rng() % (2 * r + 1)) - r, cy + int32_t(rng() % (2 * r + 1)) - r);
+    }
+    indices.insert(indices.end(), v, v + 3);
+  }
+  d.indices = indices;
+  const uint32_t triangles = static_cast<uint32_t>(indices.size() / 3);
+  ClipOutput in;
+  for (uint32_t t = 0; t < triangles; ++t) {
+    if (rng() % 13 == 0) { // the clipper's, with provenance
+      ClippedTriangle c;
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = indices[3 * t + k];
+        c.v[k] = {tv.windowXY[v], tv.windowZW[v].x, tv.windowZW[v].y};
+        const float b = static_cast<float>(unit(rng));
+        c.bary[k] = glm::vec3(b, 0.5f * (1.0f - b), 0.5f * (1.0f - b));
+      }
+      in.refs.push_back({t, static_cast<uint32_t>(in.clipped.size())});
+      in.clipped.push_back(c);
+    } else {
+      in.refs.push_back({t, kUnclipped});
+    }
+  }
+  TriangleSetup sentinel{};
+  sentinel.triangle = 0xFEEDu;
+  for (bool cull : {false, true}) {
+    d.state.cullBackFaces = cull;
+    // Every start of a short run of triangles (partial lane groups of every size), then all.
+    for (size_t first : {size_t(0), size_t(1), size_t(5), size_t(13)})
+      for (size_t count :
+           {size_t(1), size_t(3), size_t(7), size_t(16), size_t(29), in.refs.size() - first}) {
+        ClipOutput part;
+        part.refs.assign(in.refs.begin() + first, in.refs.begin() + first + count);
+        part.clipped = in.clipped;
+        std::vector<TriangleSetup> want(count, sentinel);
+        ChunkBins wantBins;
+        SetupCounts wantCounts;
+        setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
+        if (count == in.refs.size() - first) { // the set exercises every outcome
+          size_t kept = 0;
+          for (const TriangleSetup& s : want)
+            kept += s.triangle != 0xFEEDu;
+          REQUIRE(wantCounts.culled > count / 10);
+          REQUIRE(kept > count / 8);
+          REQUIRE(kept + wantCounts.culled < count);
+        }
+        for (Isa isa : supportedIsas()) {
+          CAPTURE(toString(isa), cull, first, count);
+          std::vector<TriangleSetup> got(count, sentinel);
+          ChunkBins gotBins;
+          SetupCounts gotCounts;
+          kernels(isa).setupTriangles(part, d, tv, vp, grid, got, gotBins, gotCounts);
+          REQUIRE(gotCounts.culled == wantCounts.culled);
+          REQUIRE(gotBins.pairs == wantBins.pairs);
+          for (size_t i = 0; i < count; ++i) {
+            CAPTURE(i);
+            REQUIRE(sameRecord(got[i], want[i]));
+          }
+        }
+      }
+  }
+}
