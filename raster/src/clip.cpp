@@ -71,16 +71,65 @@ PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double
 
 } // namespace
 
+void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
+                  uint32_t t, const uint32_t idx[3], ClipOutput& out) {
+  PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
+  const size_t nVertices = draw.positions.size();
+  ++out.needClipping;
+  PolyVertex* in = bufA;
+  PolyVertex* next = bufB;
+  int n = 3;
+  for (int k = 0; k < 3; ++k) {
+    in[k].clip = glm::dvec4(v.clip[idx[k]]);
+    in[k].bary = glm::dvec3(kCornerBary[k]);
+    for (int i = 0; i < kMaxClipPlanes; ++i)
+      in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
+  }
+  const uint32_t planes = v.outcodes[idx[0]] | v.outcodes[idx[1]] | v.outcodes[idx[2]];
+  for (int p = 0; p < kAllPlanes && n >= 3; ++p) {
+    if (!(planes & (1u << p)))
+      continue;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      const PolyVertex& a = in[k];
+      const PolyVertex& b = in[(k + 1) % n];
+      const double da = planeDistance(a, p, vp), db = planeDistance(b, p, vp);
+      if (da >= 0.0)
+        next[m++] = a;
+      if ((da >= 0.0) != (db >= 0.0))
+        next[m++] = intersect(a, da, b, db);
+    }
+    std::swap(in, next);
+    n = m;
+  }
+  WindowVertex wv[3 + kAllPlanes];
+  for (int k = 0; k < n; ++k)
+    wv[k] = toWindow(glm::vec4(in[k].clip), vp);
+  for (int k = 1; k + 1 < n; ++k) { // fan
+    ClippedTriangle r;
+    const int pv[3] = {0, k, k + 1};
+    for (int j = 0; j < 3; ++j) {
+      r.v[j] = wv[pv[j]];
+      r.bary[j] = glm::vec3(in[pv[j]].bary);
+    }
+    out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
+    out.clipped.push_back(r);
+  }
+}
+
+void indexOutOfRange(const ClipOutput& out, uint32_t index, size_t vertices) {
+  throw std::invalid_argument("draw call " + std::to_string(out.draw) + ": index " +
+                              std::to_string(index) + " is out of range (" +
+                              std::to_string(vertices) + " vertices)");
+}
+
 void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
                    uint32_t first, uint32_t last, ClipOutput& out) {
-  PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
   const size_t nVertices = draw.positions.size();
   for (uint32_t t = first; t < last; ++t) {
     const uint32_t idx[3] = {draw.indices[3 * t], draw.indices[3 * t + 1], draw.indices[3 * t + 2]};
     if (idx[0] >= nVertices || idx[1] >= nVertices || idx[2] >= nVertices) // before any use
-      throw std::invalid_argument("draw call " + std::to_string(out.draw) + ": index " +
-                                  std::to_string(std::max({idx[0], idx[1], idx[2]})) +
-                                  " is out of range (" + std::to_string(nVertices) + " vertices)");
+      indexOutOfRange(out, std::max({idx[0], idx[1], idx[2]}), nVertices);
     const uint32_t c0 = v.outcodes[idx[0]], c1 = v.outcodes[idx[1]], c2 = v.outcodes[idx[2]];
     if (c0 & c1 & c2)
       continue; // all three outside one plane
@@ -90,46 +139,7 @@ void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Vie
       out.refs.push_back({t, kUnclipped});
       continue;
     }
-    ++out.needClipping;
-    PolyVertex* in = bufA;
-    PolyVertex* next = bufB;
-    int n = 3;
-    for (int k = 0; k < 3; ++k) {
-      in[k].clip = glm::dvec4(v.clip[idx[k]]);
-      in[k].bary = glm::dvec3(kCornerBary[k]);
-      for (int i = 0; i < kMaxClipPlanes; ++i)
-        in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
-    }
-    const uint32_t planes = c0 | c1 | c2;
-    for (int p = 0; p < kAllPlanes && n >= 3; ++p) {
-      if (!(planes & (1u << p)))
-        continue;
-      int m = 0;
-      for (int k = 0; k < n; ++k) {
-        const PolyVertex& a = in[k];
-        const PolyVertex& b = in[(k + 1) % n];
-        const double da = planeDistance(a, p, vp), db = planeDistance(b, p, vp);
-        if (da >= 0.0)
-          next[m++] = a;
-        if ((da >= 0.0) != (db >= 0.0))
-          next[m++] = intersect(a, da, b, db);
-      }
-      std::swap(in, next);
-      n = m;
-    }
-    WindowVertex wv[3 + kAllPlanes];
-    for (int k = 0; k < n; ++k)
-      wv[k] = toWindow(glm::vec4(in[k].clip), vp);
-    for (int k = 1; k + 1 < n; ++k) { // fan
-      ClippedTriangle r;
-      const int pv[3] = {0, k, k + 1};
-      for (int j = 0; j < 3; ++j) {
-        r.v[j] = wv[pv[j]];
-        r.bary[j] = glm::vec3(in[pv[j]].bary);
-      }
-      out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
-      out.clipped.push_back(r);
-    }
+    clipTriangle(draw, v, vp, t, idx, out);
   }
 }
 

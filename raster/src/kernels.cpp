@@ -25,10 +25,11 @@ void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, s
   transformVerticesImpl(draw, vp, first, last, out);
 }
 
-void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
-                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
-                    ChunkBins& bins, SetupCounts& counts) {
-  setupTrianglesImpl(in, draw, v, vp, grid, out, bins, counts);
+uint32_t clipSetupTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
+                            uint32_t first, uint32_t last, const TileGrid& grid,
+                            ClipOutput& clipped, std::vector<TriangleSetup>& out, ChunkBins& bins,
+                            ClipSetupCounts& counts) {
+  return clipSetupTrianglesImpl(draw, v, vp, first, last, grid, clipped, out, bins, counts);
 }
 
 } // namespace raster::detail::HWY_NAMESPACE
@@ -43,19 +44,20 @@ Kernels kernels(Isa isa) {
   switch (isa) {
 #if HWY_TARGETS & HWY_SCALAR
   case Isa::Scalar:
-    return {&N_SCALAR::transformVertices, &N_SCALAR::setupTriangles, &N_SCALAR::rasterizeTriangle};
+    return {&N_SCALAR::transformVertices, &N_SCALAR::clipSetupTriangles,
+            &N_SCALAR::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_SSE4
   case Isa::Sse4:
-    return {&N_SSE4::transformVertices, &N_SSE4::setupTriangles, &N_SSE4::rasterizeTriangle};
+    return {&N_SSE4::transformVertices, &N_SSE4::clipSetupTriangles, &N_SSE4::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX2
   case Isa::Avx2:
-    return {&N_AVX2::transformVertices, &N_AVX2::setupTriangles, &N_AVX2::rasterizeTriangle};
+    return {&N_AVX2::transformVertices, &N_AVX2::clipSetupTriangles, &N_AVX2::rasterizeTriangle};
 #endif
 #if HWY_TARGETS & HWY_AVX3
   case Isa::Avx512:
-    return {&N_AVX3::transformVertices, &N_AVX3::setupTriangles, &N_AVX3::rasterizeTriangle};
+    return {&N_AVX3::transformVertices, &N_AVX3::clipSetupTriangles, &N_AVX3::rasterizeTriangle};
 #endif
   default:
     break;

@@ -68,7 +68,7 @@ struct Rasterizer::Impl {
   std::atomic<bool> busy{false}; // a draw() or clear() is running (asserted not to overlap)
   detail::Kernels kernel;
   std::vector<detail::TransformedVertices> vertices;
-  // Per chunk of submitted triangles, in order: the clipper's output, its setups, and its
+  // Per chunk of submitted triangles, in order: the clipper's triangles, its setups, and its
   // bins (indices into setupParts[chunk] by tile). The first activeChunks are this frame's; the
   // vectors only grow, so that a frame with fewer chunks than the last frees nothing that
   // the next would allocate again.
@@ -234,8 +234,8 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     summarise(stats.profile[0], taskMs, msSince(l0));
 }
 
-// Clip, setup and bin, chunk by chunk of the submitted triangles, in one task each: the
-// clipper's output goes straight to setup while it is in the core's cache, and each
+// Clip, setup and bin, chunk by chunk of the submitted triangles, in one task each: one
+// kernel clips and sets up the chunk's triangles in SIMD lanes (setup-inl.h), and each
 // triangle is binned as it is set up, its record streamed to memory (stages.h):
 // bins[chunk] lists indices into setupParts[chunk] by tile.
 void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
@@ -258,7 +258,7 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
     setupParts.resize(nChunks);
     bins.resize(nChunks);
   }
-  std::vector<SetupCounts> setupCounts(nChunks);
+  std::vector<ClipSetupCounts> chunkCounts(nChunks);
   std::vector<double> taskMs(profile ? nChunks : 0);
   const auto l0 = Clock::now();
   tbb::parallel_for(
@@ -270,11 +270,10 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
             ClipOutput& part = clipParts[c];
             part.clear();
             part.draw = ch.draw;
-            clipTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, part);
             ChunkBins& b = bins[c];
             b.pairs.clear();
-            kernel.setupTriangles(part, draws[ch.draw], vertices[ch.draw], vp, grid, setupParts[c],
-                                  b, setupCounts[c]);
+            kernel.clipSetupTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last,
+                                      grid, part, setupParts[c], b, chunkCounts[c]);
             b.sortByTile(tiles);
           });
       },
@@ -284,8 +283,8 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   uint64_t culled = 0;
   for (size_t c = 0; c < nChunks; ++c) {
     stats.clipped += clipParts[c].needClipping;
-    stats.afterClip += clipParts[c].refs.size();
-    culled += setupCounts[c].culled;
+    stats.afterClip += chunkCounts[c].afterClip;
+    culled += chunkCounts[c].setup.culled;
   }
   stats.afterCull = stats.afterClip - culled;
 }

@@ -1,12 +1,14 @@
-// setup in lanes: one submitted triangle per double lane. Compiled once per SIMD target (see
-// kernels.cpp). The clipper's unclipped triangles are set up N at a time: facing, culling and
-// the bounding box first, from the snapped positions alone; then, only when a lane survives,
-// the edge functions and the four plane fits. Every integer of setup.cpp's setupOne (edge
-// coefficients, the area, the top-left bias) is below 2^53 in magnitude, so it is exact in a
-// double lane, and the plane fits are the same IEEE double operations in the same order with
-// no fused multiply-add: the records equal setupTriangles' (setup.cpp) bit for bit, on every
-// target. Triangles the clipper made go through setupOne itself, in their place, so the
-// records and the bins keep submission order.
+// clip and setup fused, in lanes: one submitted triangle per double lane. Compiled once per
+// SIMD target (see kernels.cpp). N triangles at a time: their indices checked and their
+// outcodes gathered (trivial accept and reject, as clip.cpp), then facing, culling and the
+// bounding box from the snapped positions alone, then, only when a lane survives, the edge
+// functions and the four plane fits. Every integer of setup.cpp's setupOne (edge coefficients,
+// the area, the top-left bias) is below 2^53 in magnitude, so it is exact in a double lane, and
+// the plane fits are the same IEEE double operations in the same order with no fused
+// multiply-add: the records equal those of clipTriangles then setupTriangles (clip.cpp,
+// setup.cpp) bit for bit, on every target. A triangle that needs clipping goes through
+// clipTriangle and setupClipped, in its place, so the records and the bins keep submission
+// order.
 #if defined(RASTER_SETUP_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef RASTER_SETUP_INL_H_
 #undef RASTER_SETUP_INL_H_
@@ -14,6 +16,7 @@
 #define RASTER_SETUP_INL_H_
 #endif
 
+#include <algorithm>
 #include <bit>
 
 #include <hwy/highway.h>
@@ -24,72 +27,141 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-inline void setupTrianglesImpl(const ClipOutput& in, const DrawCall& draw,
-                               const TransformedVertices& v, const Viewport& vp,
-                               const TileGrid& grid, std::vector<TriangleSetup>& out,
-                               ChunkBins& bins, SetupCounts& counts) {
+// Vertex indices in lanes are 32-bit and address x and y of windowXY at 2 v + 1; a draw with
+// more vertices goes through the plain stages.
+inline constexpr size_t kMaxLaneVertices = size_t(1) << 30;
+
+inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVertices& v,
+                                       const Viewport& vp, uint32_t first, uint32_t last,
+                                       const TileGrid& grid, ClipOutput& clipped,
+                                       std::vector<TriangleSetup>& out, ChunkBins& bins,
+                                       ClipSetupCounts& counts) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<int32_t, decltype(dd)> di;
+  const hn::Rebind<uint32_t, decltype(dd)> du;
   const hn::Rebind<float, decltype(dd)> df;
   const hn::RebindToSigned<decltype(dd)> dl; // int64
   using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
+  using VU = hn::Vec<decltype(du)>;
   using MD = hn::Mask<decltype(dd)>;
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(double);
   const size_t N = hn::Lanes(dd);
   const bool cull = draw.state.cullBackFaces;
-  const size_t nRefs = in.refs.size();
-  if (out.size() < nRefs)
-    out.resize(nRefs);
+  const size_t nVertices = draw.positions.size();
+  if (nVertices > kMaxLaneVertices) { // the plain stages: lanes index in 32 bits
+    ClipOutput all;
+    all.draw = clipped.draw;
+    clipTriangles(draw, v, vp, first, last, all);
+    counts.afterClip += all.refs.size();
+    clipped.needClipping += all.needClipping;
+    return setupTriangles(all, draw, v, vp, grid, out, bins, counts.setup);
+  }
+  // One record per submitted triangle at most, but for the clipper's fans (grown below).
+  if (out.size() < last - first)
+    out.resize(last - first);
 
-  // Lane inputs: the snapped positions, window depth and 1 / w of each corner.
-  HWY_ALIGN double X[3][kMaxN] = {}, Y[3][kMaxN] = {}, Z[3][kMaxN] = {}, W[3][kMaxN] = {};
   // Lane results, read back one kept lane at a time.
   HWY_ALIGN int32_t edgeA[3][kMaxN], edgeB[3][kMaxN], box[4][kMaxN];
   HWY_ALIGN int64_t edgeK[3][kMaxN];
-  HWY_ALIGN float plane[4][3][kMaxN]; // depth, 1 / w, b1 / w, b2 / w: p[0], p[1], p[2]
+  HWY_ALIGN float plane[4][3][kMaxN];     // depth, 1 / w, b1 / w, b2 / w: p[0], p[1], p[2]
+  HWY_ALIGN uint32_t tri[3 * kMaxN] = {}; // the last, partial group's indices, padded with 0
 
   const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
   const VD toPixels = hn::Set(dd, 1.0 / kSubPixels); // exact: a power of two
   const VD half = hn::Set(dd, kSubPixels / 2);
-  auto bitsOf = [&](MD m) {
-    uint8_t bytes[(kMaxN + 7) / 8] = {};
-    hn::StoreMaskBits(dd, m, bytes);
+  const VU notFinite = hn::Set(du, kNotFinite);
+  const int32_t* xyBase = &v.windowXY[0].x;
+  const double* zwBase = &v.windowZW[0].x;
+  // A mask of N lanes (of doubles or 32-bit lanes) as bits.
+  auto bitsOf = [&](auto tag, auto m) {
+    uint8_t bytes[8] = {}; // N <= 64
+    hn::StoreMaskBits(tag, m, bytes);
     uint64_t bits = 0;
     for (size_t b = 0; b < (N + 7) / 8; ++b)
       bits |= uint64_t(bytes[b]) << (8 * b);
     return bits;
   };
-
+  // Record s from lane l's results; appended (of submitted triangle t) and binned by emit.
   TriangleSetup s;
-  uint32_t n = 0;
-  for (size_t g = 0; g < nRefs; g += N) {
-    const size_t count = std::min(N, nRefs - g);
-    uint64_t unclipped = 0;
-    for (size_t l = 0; l < count; ++l) {
-      const TriangleRef& r = in.refs[g + l];
-      if (r.clipped != kUnclipped)
-        continue;
-      unclipped |= uint64_t(1) << l;
-      const uint32_t* idx = &draw.indices[3 * size_t(r.triangle)];
-      for (int k = 0; k < 3; ++k) {
-        const glm::i32vec2 xy = v.windowXY[idx[k]];
-        X[k][l] = xy.x;
-        Y[k][l] = xy.y;
-      }
+  auto fromLane = [&](size_t l) {
+    for (int e = 0; e < 3; ++e) {
+      s.A[e] = edgeA[e][l];
+      s.B[e] = edgeB[e][l];
+      s.K[e] = edgeK[e][l];
     }
+    s.minX = static_cast<int16_t>(box[0][l]);
+    s.minY = static_cast<int16_t>(box[1][l]);
+    s.maxX = static_cast<int16_t>(box[2][l]);
+    s.maxY = static_cast<int16_t>(box[3][l]);
+    for (int k = 0; k < 3; ++k) {
+      s.depth[k] = plane[0][k][l];
+      s.invW[k] = plane[1][k][l];
+      s.baryOverW[0][k] = plane[2][k][l];
+      s.baryOverW[1][k] = plane[3][k][l];
+    }
+  };
+  uint32_t n = 0;
+  auto emit = [&](uint32_t t) {
+    if (n == out.size())
+      out.resize(out.size() + out.size() / 2 + 16);
+    s.triangle = t;
+    binTriangle(s, n, grid, bins);
+    storeStreaming(s, out[n]);
+    ++n;
+  };
+
+  for (uint32_t g = first; g < last; g += static_cast<uint32_t>(N)) {
+    const size_t count = std::min<size_t>(N, last - g);
+    const uint32_t* idxs = &draw.indices[3 * size_t(g)];
+    if (count < N) {
+      std::copy_n(idxs, 3 * count, tri);
+      idxs = tri;
+    }
+    VU i0, i1, i2;
+    hn::LoadInterleaved3(du, idxs, i0, i1, i2);
+    const VU maxIndex = hn::Max(hn::Max(i0, i1), i2);
+    if (!hn::AllTrue(du, hn::Lt(maxIndex, hn::Set(du, static_cast<uint32_t>(nVertices)))))
+      for (size_t l = 0; l < count; ++l) { // the first triangle with an index out of range
+        const uint32_t m = std::max({idxs[3 * l], idxs[3 * l + 1], idxs[3 * l + 2]});
+        if (m >= nVertices)
+          indexOutOfRange(clipped, m, nVertices);
+      }
+    const VI v0 = hn::BitCast(di, i0), v1 = hn::BitCast(di, i1), v2 = hn::BitCast(di, i2);
+    const VU c0 = hn::GatherIndex(du, v.outcodes.data(), v0);
+    const VU c1 = hn::GatherIndex(du, v.outcodes.data(), v1);
+    const VU c2 = hn::GatherIndex(du, v.outcodes.data(), v2);
+    const VU any = hn::Or(hn::Or(c0, c1), c2);
+    const auto rejected = hn::Or(hn::Ne(hn::And(hn::And(c0, c1), c2), hn::Zero(du)),
+                                 hn::Ne(hn::And(any, notFinite), hn::Zero(du)));
+    const auto inside = hn::Eq(any, hn::Zero(du));
+    const uint64_t valid = (uint64_t(1) << count) - 1;
+    const uint64_t insideBits = bitsOf(du, inside) & valid;
+    const uint64_t clipBits = valid & ~insideBits & ~bitsOf(du, rejected);
+    counts.afterClip += static_cast<uint64_t>(std::popcount(insideBits));
+    if (insideBits == 0 && clipBits == 0)
+      continue;
+
     uint64_t kept = 0;
-    if (unclipped) {
-      const VD x0 = hn::Load(dd, X[0]), y0 = hn::Load(dd, Y[0]);
-      VD x1 = hn::Load(dd, X[1]), y1 = hn::Load(dd, Y[1]);
-      VD x2 = hn::Load(dd, X[2]), y2 = hn::Load(dd, Y[2]);
+    if (insideBits) {
+      // The snapped positions (valid for vertices inside every plane; finite for all).
+      const VI oneI = hn::Set(di, 1);
+      auto xOf = [&](VI vi) {
+        return hn::PromoteTo(dd, hn::GatherIndex(di, xyBase, hn::ShiftLeft<1>(vi)));
+      };
+      auto yOf = [&](VI vi) {
+        return hn::PromoteTo(dd, hn::GatherIndex(di, xyBase, hn::Add(hn::ShiftLeft<1>(vi), oneI)));
+      };
+      const VD x0 = xOf(v0), y0 = yOf(v0);
+      VD x1 = xOf(v1), y1 = yOf(v1), x2 = xOf(v2), y2 = yOf(v2);
       const VD area2 = hn::Sub(hn::Mul(hn::Sub(x1, x0), hn::Sub(y2, y0)),
                                hn::Mul(hn::Sub(x2, x0), hn::Sub(y1, y0)));
       const MD back = hn::Lt(area2, zero); // clockwise: rasterised counter-clockwise
       MD culled = hn::Eq(area2, zero);
       if (cull)
         culled = hn::Or(culled, back);
-      const uint64_t culledBits = bitsOf(culled) & unclipped;
-      counts.culled += static_cast<uint64_t>(std::popcount(culledBits));
+      const uint64_t culledBits = bitsOf(dd, culled) & insideBits;
+      counts.setup.culled += static_cast<uint64_t>(std::popcount(culledBits));
       // The first and last pixel centres inside the box, clamped to the target.
       const VD minXs = hn::Min(hn::Min(x0, x1), x2), maxXs = hn::Max(hn::Max(x0, x1), x2);
       const VD minYs = hn::Min(hn::Min(y0, y1), y2), maxYs = hn::Max(hn::Max(y0, y1), y2);
@@ -104,24 +176,19 @@ inline void setupTrianglesImpl(const ClipOutput& in, const DrawCall& draw,
       const VD minX = firstCentre(minXs, vp.width), maxX = lastCentre(maxXs, vp.width);
       const VD minY = firstCentre(minYs, vp.height), maxY = lastCentre(maxYs, vp.height);
       const MD empty = hn::Or(hn::Gt(minX, maxX), hn::Gt(minY, maxY));
-      kept = unclipped & ~culledBits & ~bitsOf(empty);
+      kept = insideBits & ~culledBits & ~bitsOf(dd, empty);
       if (kept) {
-        for (uint64_t b = kept; b; b &= b - 1) {
-          const size_t l = static_cast<size_t>(std::countr_zero(b));
-          const uint32_t* idx = &draw.indices[3 * size_t(in.refs[g + l].triangle)];
-          for (int k = 0; k < 3; ++k) {
-            const glm::dvec2 zw = v.windowZW[idx[k]];
-            Z[k][l] = zw.x;
-            W[k][l] = zw.y;
-          }
-        }
         hn::Store(hn::DemoteTo(di, minX), di, box[0]);
         hn::Store(hn::DemoteTo(di, minY), di, box[1]);
         hn::Store(hn::DemoteTo(di, maxX), di, box[2]);
         hn::Store(hn::DemoteTo(di, maxY), di, box[3]);
-        const VD z0 = hn::Load(dd, Z[0]), w0 = hn::Load(dd, W[0]);
-        VD z1 = hn::Load(dd, Z[1]), w1 = hn::Load(dd, W[1]);
-        VD z2 = hn::Load(dd, Z[2]), w2 = hn::Load(dd, W[2]);
+        // Window depth and 1 / w of each corner.
+        auto zw = [&](VI vi, int k) {
+          return hn::GatherIndex(dd, zwBase,
+                                 hn::Add(hn::ShiftLeft<1>(hn::PromoteTo(dl, vi)), hn::Set(dl, k)));
+        };
+        const VD z0 = zw(v0, 0), w0 = zw(v0, 1);
+        VD z1 = zw(v1, 0), w1 = zw(v1, 1), z2 = zw(v2, 0), w2 = zw(v2, 1);
         // b1 / w and b2 / w of the corners: corner 1 has b1 = 1, corner 2 has b2 = 1.
         const VD zw0 = hn::Mul(zero, w0);
         VD b11 = w1, b12 = hn::Mul(zero, w2), b21 = hn::Mul(zero, w1), b22 = w2;
@@ -135,15 +202,8 @@ inline void setupTrianglesImpl(const ClipOutput& in, const DrawCall& draw,
         swap(y1, y2);
         swap(z1, z2);
         swap(w1, w2);
-        // (b11, b12): b1 / w at corners 1 and 2 after the swap; likewise b2.
-        {
-          const VD t = hn::IfThenElse(back, b12, b11);
-          b12 = hn::IfThenElse(back, b11, b12);
-          b11 = t;
-          const VD u = hn::IfThenElse(back, b22, b21);
-          b22 = hn::IfThenElse(back, b21, b22);
-          b21 = u;
-        }
+        swap(b11, b12); // b1 / w at corners 1 and 2 after the swap; likewise b2
+        swap(b21, b22);
         // Edge e from corner e to corner e + 1: E = dx (y - Ya) - dy (x - Xa) >= 0 inside.
         const VD xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
         for (int e = 0; e < 3; ++e) {
@@ -166,13 +226,13 @@ inline void setupTrianglesImpl(const ClipOutput& in, const DrawCall& draw,
                  d2y = hn::Sub(hn::Mul(y2, toPixels), py0);
         const VD invDet = hn::Div(one, hn::Sub(hn::Mul(d1x, d2y), hn::Mul(d2x, d1y)));
         const VD rx = hn::Sub(minX, px0), ry = hn::Sub(minY, py0);
-        auto fit = [&](VD v0, VD v1, VD v2, float(*p)[kMaxN]) {
-          const VD dv1 = hn::Sub(v1, v0), dv2 = hn::Sub(v2, v0);
+        auto fit = [&](VD f0, VD f1, VD f2, float(*p)[kMaxN]) {
+          const VD dv1 = hn::Sub(f1, f0), dv2 = hn::Sub(f2, f0);
           const VD a = hn::Mul(hn::Sub(hn::Mul(dv1, d2y), hn::Mul(dv2, d1y)), invDet);
           const VD b = hn::Mul(hn::Sub(hn::Mul(dv2, d1x), hn::Mul(dv1, d2x)), invDet);
           hn::Store(hn::DemoteTo(df, a), df, p[0]);
           hn::Store(hn::DemoteTo(df, b), df, p[1]);
-          hn::Store(hn::DemoteTo(df, hn::Add(hn::Add(v0, hn::Mul(a, rx)), hn::Mul(b, ry))), df,
+          hn::Store(hn::DemoteTo(df, hn::Add(hn::Add(f0, hn::Mul(a, rx)), hn::Mul(b, ry))), df,
                     p[2]);
         };
         fit(z0, z1, z2, plane[0]);
@@ -181,40 +241,32 @@ inline void setupTrianglesImpl(const ClipOutput& in, const DrawCall& draw,
         fit(zw0, b21, b22, plane[3]);
       }
     }
-    // The records in submission order: the kept lanes, and the clipper's triangles in place.
-    if (kept == 0 && unclipped == (uint64_t(1) << count) - 1)
-      continue;
-    for (size_t l = 0; l < count; ++l) {
-      const TriangleRef& r = in.refs[g + l];
-      if (r.clipped != kUnclipped) {
-        if (!setupClipped(in.clipped[r.clipped], cull, vp, s, counts))
-          continue;
-      } else if (kept >> l & 1) {
-        for (int e = 0; e < 3; ++e) {
-          s.A[e] = edgeA[e][l];
-          s.B[e] = edgeB[e][l];
-          s.K[e] = edgeK[e][l];
-        }
-        s.minX = static_cast<int16_t>(box[0][l]);
-        s.minY = static_cast<int16_t>(box[1][l]);
-        s.maxX = static_cast<int16_t>(box[2][l]);
-        s.maxY = static_cast<int16_t>(box[3][l]);
-        for (int k = 0; k < 3; ++k) {
-          s.depth[k] = plane[0][k][l];
-          s.invW[k] = plane[1][k][l];
-          s.baryOverW[0][k] = plane[2][k][l];
-          s.baryOverW[1][k] = plane[3][k][l];
-        }
-      } else {
-        continue;
+    if (clipBits == 0) { // the kept lanes in order
+      for (uint64_t b = kept; b; b &= b - 1) {
+        const size_t l = static_cast<size_t>(std::countr_zero(b));
+        fromLane(l);
+        emit(g + static_cast<uint32_t>(l));
       }
-      s.triangle = r.triangle;
-      binTriangle(s, n, grid, bins);
-      storeStreaming(s, out[n]);
-      ++n;
+      continue;
+    }
+    // Kept lanes and the clipper's fans, in submission order.
+    for (size_t l = 0; l < count; ++l) {
+      const uint32_t t = g + static_cast<uint32_t>(l);
+      if (clipBits >> l & 1) {
+        const size_t before = clipped.refs.size();
+        clipTriangle(draw, v, vp, t, &draw.indices[3 * size_t(t)], clipped);
+        counts.afterClip += clipped.refs.size() - before;
+        for (size_t r = before; r < clipped.refs.size(); ++r)
+          if (setupClipped(clipped.clipped[clipped.refs[r].clipped], cull, vp, s, counts.setup))
+            emit(t);
+      } else if (kept >> l & 1) {
+        fromLane(l);
+        emit(t);
+      }
     }
   }
   streamingDone();
+  return n;
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

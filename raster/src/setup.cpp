@@ -110,9 +110,9 @@ bool setupClipped(const ClippedTriangle& c, bool cullBackFaces, const Viewport& 
       counts);
 }
 
-void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
-                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
-                    ChunkBins& bins, SetupCounts& counts) {
+uint32_t setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
+                        const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
+                        ChunkBins& bins, SetupCounts& counts) {
   const bool cull = draw.state.cullBackFaces;
   if (out.size() < in.refs.size())
     out.resize(in.refs.size());
@@ -136,6 +136,7 @@ void setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transforme
     ++n;
   }
   streamingDone();
+  return n;
 }
 
 } // namespace raster::detail

@@ -107,9 +107,16 @@ struct ClipOutput {
   }
 };
 
-// Clips the triangles [first, last) of the draw into out.
+// Clips the triangles [first, last) of the draw into out: the plain statement of the stage,
+// which the pipeline runs fused with setup (clipSetupTriangles).
 void clipTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
                    uint32_t first, uint32_t last, ClipOutput& out);
+// Clips submitted triangle t (its indices idx, in range; not trivially accepted or rejected)
+// and appends its fan to out.
+void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
+                  uint32_t t, const uint32_t idx[3], ClipOutput& out);
+// Throws the error of an index beyond the draw's vertices.
+[[noreturn]] void indexOutOfRange(const ClipOutput& out, uint32_t index, size_t vertices);
 
 // setup: fixed-point edge functions and interpolation planes.
 //
@@ -184,15 +191,28 @@ inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& 
 // out. out holds the set-up records, indexed by the bins (it only grows: its size is a
 // high-water mark, not the count; the records are written with non-temporal stores,
 // which do not first fetch the lines that the other cores read in the last frame).
-// This is the plain statement, one triangle at a time (setup.cpp); the pipeline runs the
-// kernel of its SIMD target (setup-inl.h), which gives the same records and bins.
-void setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
-                    const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
-                    ChunkBins& bins, SetupCounts& counts);
-using SetupTrianglesFn = void (*)(const ClipOutput& in, const DrawCall& draw,
-                                  const TransformedVertices& v, const Viewport& vp,
-                                  const TileGrid& grid, std::vector<TriangleSetup>& out,
-                                  ChunkBins& bins, SetupCounts& counts);
+// This is the plain statement, one triangle at a time (setup.cpp); returns the records
+// written. The pipeline runs clipSetupTriangles instead.
+uint32_t setupTriangles(const ClipOutput& in, const DrawCall& draw, const TransformedVertices& v,
+                        const Viewport& vp, const TileGrid& grid, std::vector<TriangleSetup>& out,
+                        ChunkBins& bins, SetupCounts& counts);
+
+// clip and setup fused, one SIMD kernel per target (setup-inl.h): the triangles [first, last)
+// of the draw, a lane each, trivially accepted or rejected by their outcodes and set up in
+// lanes; the ones that need clipping clipped by clipTriangle into `clipped` (its refs and
+// triangles are only theirs; draw names the draw in errors) and set up in their place. The
+// records, bins and counts are those of clipTriangles then setupTriangles, bit for bit;
+// afterClip gets the triangles the clipper passes on (ClipOutput::refs.size() there), and
+// clipped.needClipping counts as there. Returns the records written.
+struct ClipSetupCounts {
+  uint64_t afterClip = 0;
+  SetupCounts setup;
+};
+using ClipSetupTrianglesFn = uint32_t (*)(const DrawCall& draw, const TransformedVertices& v,
+                                          const Viewport& vp, uint32_t first, uint32_t last,
+                                          const TileGrid& grid, ClipOutput& clipped,
+                                          std::vector<TriangleSetup>& out, ChunkBins& bins,
+                                          ClipSetupCounts& counts);
 
 // Sets up one triangle that the clipper made (all but s.triangle); false when it is culled
 // (counted) or covers no pixel centre.
@@ -242,7 +262,7 @@ using RasterizeTriangleFn = uint64_t (*)(const TriangleSetup& tri, const ShadeIn
 // The kernels of one SIMD target.
 struct Kernels {
   TransformVerticesFn transformVertices;
-  SetupTrianglesFn setupTriangles;
+  ClipSetupTrianglesFn clipSetupTriangles;
   RasterizeTriangleFn rasterizeTriangle;
 };
 Kernels kernels(Isa isa);

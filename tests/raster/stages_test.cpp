@@ -198,102 +198,132 @@ bool sameRecord(const TriangleSetup& a, const TriangleSetup& b) {
 
 } // namespace
 
-TEST_CASE("the setup stage's SIMD kernels give the plain setup's records, bins and counts bit for "
-          "bit",
+TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's records, bins "
+          "and counts bit for bit",
           "[raster][isa]") {
-  // Window vertices as the vertex stage leaves them: snapped positions over the target, its
-  // guard band and the sub-pixel extremes, depths and 1 / w of every size; triangles of a
-  // pixel or less, of a few pixels and spanning tiles, degenerate ones, both facings, and the
-  // clipper's triangles among them at every lane position.
+  // Triangles of a pixel or less, of a few pixels and spanning tiles, degenerate ones, both
+  // facings, ones across the guard band, near, far and a user plane (clipped, in every lane
+  // position), ones wholly outside, shared vertices and a vertex that is not finite.
   std::mt19937 rng(11);
-  const Viewport vp = makeViewport(1024, 768);
-  const TileGrid grid = makeTileGrid(64, 1024, 768);
-  TransformedVertices tv;
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto addVertex = [&](int32_t x, int32_t y) {
-    tv.windowXY.emplace_back(x, y);
-    tv.windowZW.emplace_back(unit(rng), std::ldexp(0.5 + unit(rng), int(rng() % 40) - 20));
-    return static_cast<uint32_t>(tv.windowXY.size() - 1);
-  };
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
   DrawCall d;
+  std::vector<glm::vec3> positions;
   std::vector<uint32_t> indices;
-  std::uniform_int_distribution<int32_t> screen(-2000 * kSubPixels, 3000 * kSubPixels);
-  constexpr int32_t kExtreme = 1 << 23;
   for (int t = 0; t < 6000; ++t) {
-    const int kind = static_cast<int>(rng() % 6);
-    const int32_t cx = screen(rng) / 3 + 300 * kSubPixels, cy = screen(rng) / 3 + 200 * kSubPixels;
-    const int32_t r = kind == 0   ? 1 + int32_t(rng() % kSubPixels)       // a pixel or less
-                      : kind == 1 ? int32_t(rng() % (6 * kSubPixels)) + 1 // a few pixels
-                      : kind == 2 ? int32_t(rng() % (300 * kSubPixels)) + 1
-                                  : 0;
+    const int kind = static_cast<int>(rng() % 8);
+    const glm::vec3 c(around(1.3f), around(1.3f), around(0.6f));
+    const float r = kind == 0 ? 0.0015f : kind == 1 ? 0.01f : kind == 2 ? 0.3f : 0.0f;
     uint32_t v[3];
     for (int k = 0; k < 3; ++k) {
-      if (kind == 3) // the guard band's extremes
-        v[k] = addVertex(rng() % 2 ? kExtreme : -kExtreme, rng() % 2 ? kExtreme : -kExtreme);
+      glm::vec3 p = c;
+      if (kind <= 2)
+        p += glm::vec3(around(r), around(r), around(r));
+      else if (kind == 3) // across the guard band, near or far
+        p += glm::vec3(around(40.0f), around(40.0f), around(3.0f));
       else if (kind == 4) // degenerate: on a line
-        v[k] = addVertex(cx + k * 37, cy + k * 11);
-      else if (kind == 5) // shared vertices: an earlier triangle's
-        v[k] = indices.empty() ? addVertex(cx, cy) : indices[rng() % indices.size()];
+        p += glm::vec3(0.003f * k, 0.001f * k, 0.0f);
+      else if (kind == 5 && !indices.empty()) { // an earlier triangle's vertex
+        v[k] = indices[rng() % indices.size()];
+        continue;
+      } else if (kind == 6 && k == 2)
+        p.x = std::numeric_limits<float>::quiet_NaN();
       else
-        v[k] =
-            addVertex(cx + int32_t(rng() % (2 * r + 1)) - r, cy + int32_t(rng() % (2 * r + 1)) - r);
+        p += glm::vec3(around(0.05f), around(0.05f), around(0.05f));
+      positions.push_back(p);
+      v[k] = static_cast<uint32_t>(positions.size() - 1);
     }
     indices.insert(indices.end(), v, v + 3);
   }
+  d.positions = positions;
   d.indices = indices;
+  glm::dmat4 m(1.0);
+  m[0] = {1.3, 0.1, 0.02, 0.0};
+  m[1] = {-0.2, 1.1, 0.03, 0.0};
+  m[2] = {0.05, 0.07, -1.01, -0.5};
+  m[3] = {0.1, -0.05, 0.9, 1.0};
+  d.clipFromObject = m;
+  d.eyeFromObject = glm::dmat4(1.0);
+  d.clipPlanes[2] = {0.3, -1.0, 0.2, 0.9};
+  const Viewport vp = makeViewport(1024, 768);
+  const TileGrid grid = makeTileGrid(64, 1024, 768);
   const uint32_t triangles = static_cast<uint32_t>(indices.size() / 3);
-  ClipOutput in;
-  for (uint32_t t = 0; t < triangles; ++t) {
-    if (rng() % 13 == 0) { // the clipper's, with provenance
-      ClippedTriangle c;
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t v = indices[3 * t + k];
-        c.v[k] = {tv.windowXY[v], tv.windowZW[v].x, tv.windowZW[v].y};
-        const float b = static_cast<float>(unit(rng));
-        c.bary[k] = glm::vec3(b, 0.5f * (1.0f - b), 0.5f * (1.0f - b));
-      }
-      in.refs.push_back({t, static_cast<uint32_t>(in.clipped.size())});
-      in.clipped.push_back(c);
-    } else {
-      in.refs.push_back({t, kUnclipped});
-    }
-  }
-  TriangleSetup sentinel{};
-  sentinel.triangle = 0xFEEDu;
-  for (bool cull : {false, true}) {
-    d.state.cullBackFaces = cull;
-    // Every start of a short run of triangles (partial lane groups of every size), then all.
-    for (size_t first : {size_t(0), size_t(1), size_t(5), size_t(13)})
-      for (size_t count :
-           {size_t(1), size_t(3), size_t(7), size_t(16), size_t(29), in.refs.size() - first}) {
-        ClipOutput part;
-        part.refs.assign(in.refs.begin() + first, in.refs.begin() + first + count);
-        part.clipped = in.clipped;
-        std::vector<TriangleSetup> want(count, sentinel);
-        ChunkBins wantBins;
-        SetupCounts wantCounts;
-        setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
-        if (count == in.refs.size() - first) { // the set exercises every outcome
-          size_t kept = 0;
-          for (const TriangleSetup& s : want)
-            kept += s.triangle != 0xFEEDu;
-          REQUIRE(wantCounts.culled > count / 10);
-          REQUIRE(kept > count / 8);
-          REQUIRE(kept + wantCounts.culled < count);
-        }
-        for (Isa isa : supportedIsas()) {
-          CAPTURE(toString(isa), cull, first, count);
-          std::vector<TriangleSetup> got(count, sentinel);
-          ChunkBins gotBins;
-          SetupCounts gotCounts;
-          kernels(isa).setupTriangles(part, d, tv, vp, grid, got, gotBins, gotCounts);
-          REQUIRE(gotCounts.culled == wantCounts.culled);
-          REQUIRE(gotBins.pairs == wantBins.pairs);
-          for (size_t i = 0; i < count; ++i) {
-            CAPTURE(i);
-            REQUIRE(sameRecord(got[i], want[i]));
+  for (uint32_t planes : {0u, 1u << 2})
+    for (bool cull : {false, true}) {
+      d.clipPlaneMask = planes;
+      d.state.cullBackFaces = cull;
+      TransformedVertices tv;
+      const size_t n = positions.size();
+      tv.clip.resize(n);
+      tv.outcodes.resize(n);
+      tv.planeDistances.resize(planes ? n * kMaxClipPlanes : 0);
+      tv.windowXY.resize(n);
+      tv.windowZW.resize(n);
+      kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
+      // Every start of a short run of triangles (partial lane groups of every size), then all.
+      for (uint32_t first : {0u, 1u, 5u, 13u})
+        for (uint32_t count : {1u, 3u, 7u, 16u, 29u, triangles - first}) {
+          ClipOutput part;
+          clipTriangles(d, tv, vp, first, first + count, part);
+          std::vector<TriangleSetup> want;
+          ChunkBins wantBins;
+          SetupCounts wantCounts;
+          const uint32_t wantN = setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
+          if (count == triangles - first) { // the set exercises every outcome
+            CAPTURE(planes, cull);
+            REQUIRE(part.needClipping > count / 20);
+            REQUIRE(part.refs.size() < count - count / 20); // some rejected outright
+            REQUIRE(wantCounts.culled >
+                    (cull ? count / 10 : count / 100)); // back faces, or zero area
+            REQUIRE(wantN > count / 8);
+            REQUIRE(wantN + wantCounts.culled < part.refs.size()); // some hold no pixel centre
+          }
+          for (Isa isa : supportedIsas()) {
+            CAPTURE(toString(isa), planes, cull, first, count);
+            ClipOutput clipped;
+            std::vector<TriangleSetup> got;
+            ChunkBins gotBins;
+            ClipSetupCounts gotCounts;
+            const uint32_t gotN = kernels(isa).clipSetupTriangles(
+                d, tv, vp, first, first + count, grid, clipped, got, gotBins, gotCounts);
+            REQUIRE(gotN == wantN);
+            REQUIRE(gotCounts.afterClip == part.refs.size());
+            REQUIRE(clipped.needClipping == part.needClipping);
+            REQUIRE(gotCounts.setup.culled == wantCounts.culled);
+            REQUIRE(gotBins.pairs == wantBins.pairs);
+            for (uint32_t i = 0; i < gotN; ++i) {
+              CAPTURE(i);
+              REQUIRE(sameRecord(got[i], want[i]));
+            }
           }
         }
-      }
+    }
+}
+
+TEST_CASE("the fused clip and setup kernels report the first index out of range, as the clipper",
+          "[raster][isa]") {
+  DrawCall d;
+  const std::vector<glm::vec3> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const std::vector<uint32_t> indices = {0, 1, 2, 0, 2, 1, 0, 7, 1, 9, 0, 0};
+  d.positions = positions;
+  d.indices = indices;
+  const Viewport vp = makeViewport(64, 64);
+  const TileGrid grid = makeTileGrid(64, 64, 64);
+  TransformedVertices tv;
+  tv.clip.resize(3);
+  tv.outcodes.resize(3);
+  tv.windowXY.resize(3);
+  tv.windowZW.resize(3);
+  kernels(Isa::Scalar).transformVertices(d, vp, 0, 3, tv);
+  for (Isa isa : supportedIsas()) {
+    CAPTURE(toString(isa));
+    ClipOutput clipped;
+    clipped.draw = 4;
+    std::vector<TriangleSetup> out;
+    ChunkBins bins;
+    ClipSetupCounts counts;
+    REQUIRE_THROWS_WITH(
+        kernels(isa).clipSetupTriangles(d, tv, vp, 0, 4, grid, clipped, out, bins, counts),
+        "draw call 4: index 7 is out of range (3 vertices)");
   }
 }
