@@ -30,6 +30,10 @@ double msSince(Clock::time_point t0) {
 constexpr uint32_t kTrianglesPerChunk = 4096;
 constexpr size_t kVerticesPerChunk = 4096;
 constexpr size_t kPrefetchAhead = 8; // set-up records ahead in a tile's list
+// The triangle's indices this many records ahead, and its normals (read from the indices
+// prefetched before) this many: a frame of a million triangles draws 5 % faster (the
+// headline's vertices stay in cache and it is unchanged; docs/benchmarks.md).
+constexpr size_t kIndicesAhead = 4, kNormalsAhead = 2;
 
 // Clears the n pixels of the internal arrays from `first` on.
 void fillPixels(Framebuffer& fb, size_t first, size_t n, const ClearValues& clear) {
@@ -347,6 +351,13 @@ uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCa
         const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
         hwy::Prefetch(ahead);
         hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
+      }
+      if (j + kIndicesAhead < bin.size())
+        hwy::Prefetch(&d.indices[3 * size_t(setups[bin[j + kIndicesAhead]].triangle)]);
+      if (in.hasNormals && j + kNormalsAhead < bin.size()) {
+        const uint32_t* ahead = &d.indices[3 * size_t(setups[bin[j + kNormalsAhead]].triangle)];
+        for (int k = 0; k < 3; ++k)
+          hwy::Prefetch(&d.normals[ahead[k]]);
       }
       const TriangleSetup& t = setups[bin[j]];
       in.idx = &d.indices[3 * size_t(t.triangle)];
