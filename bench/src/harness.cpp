@@ -389,6 +389,7 @@ nlohmann::ordered_json machine() {
 std::vector<Group> amdahlGroups() {
   std::vector<Group> g = headlineSweep();
   g.push_back({"phantom", uint64_t(1) << 20, 1024, 768, "lambert", {}});
+  g.push_back({"phantom", uint64_t(1) << 20, 1024, 768, "lambert+cull", {}});
   return g;
 }
 

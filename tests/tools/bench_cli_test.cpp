@@ -150,7 +150,9 @@ TEST_CASE("rtb bench --amdahl, tiny: each stage's tasks and the projection to mo
   REQUIRE(r.exitCode == 0);
   CHECK_THAT(r.out, Catch::Contains("projected ms:"));
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "amdahl.json"));
-  REQUIRE(j.at("groups").size() == 2); // the headline and the phantom at a million
+  // The headline, and the phantom at a million with every face drawn and back faces culled.
+  REQUIRE(j.at("groups").size() == 3);
+  CHECK(j.at("groups").at(2).at("features") == "lambert+cull");
   for (const nlohmann::json& g : j.at("groups")) {
     INFO(g.dump());
     REQUIRE(g.at("stages").size() == 3);

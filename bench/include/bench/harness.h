@@ -111,7 +111,7 @@ struct Amdahl {
 // and options.frames rounds.
 Amdahl amdahl(const Group& group, const Options& options);
 // The groups --amdahl measures: the headline (the paper's scene) and the phantom at a million
-// triangles, Lambert, 1024x768.
+// triangles, Lambert, 1024x768, with every face drawn and with back faces culled.
 std::vector<Group> amdahlGroups();
 
 // The machine: CPU model, cores, ISAs, Mesa (GL_RENDERER, GL_VERSION) and Embree versions.
