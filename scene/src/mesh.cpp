@@ -37,6 +37,27 @@ Mesh loadMesh(const std::string& path) {
   return m;
 }
 
+void orderVerticesByFirstUse(Mesh& mesh) {
+  constexpr uint32_t kUnused = ~0u;
+  std::vector<uint32_t> renumber(mesh.positions.size(), kUnused);
+  uint32_t next = 0;
+  for (uint32_t& i : mesh.indices) {
+    if (renumber[i] == kUnused)
+      renumber[i] = next++;
+    i = renumber[i];
+  }
+  std::vector<glm::vec3> positions(next), normals(mesh.normals.empty() ? 0 : next);
+  for (size_t v = 0; v < renumber.size(); ++v) {
+    if (renumber[v] == kUnused)
+      continue;
+    positions[renumber[v]] = mesh.positions[v];
+    if (!normals.empty())
+      normals[renumber[v]] = mesh.normals[v];
+  }
+  mesh.positions = std::move(positions);
+  mesh.normals = std::move(normals);
+}
+
 void computeNormals(Mesh& m) {
   m.normals.assign(m.positions.size(), glm::vec3(0.0f));
   for (size_t t = 0; t < m.indices.size(); t += 3) {

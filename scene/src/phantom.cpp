@@ -40,8 +40,9 @@ uint64_t shareOf(const PhantomObjectInfo& info, uint64_t total) {
 // The cache: one file per budget, checked by a hash of its bytes; anything wrong with
 // it (missing, short, another version, a bad hash) and the phantom is built again.
 constexpr char kCacheMagic[] = "rtb phantom cache\n";
-// What the cache holds besides the scan's version: 2 added the linen's progressive chain.
-constexpr uint32_t kCacheFormat = 3;
+// What the cache holds besides the scan's version: 2 added the linen's progressive chain, 3 the
+// silhouettes at 4 x 4 samples a texel, 4 the meshes' vertices in first-use order.
+constexpr uint32_t kCacheFormat = 4;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -284,8 +285,10 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
     });
     r.decimateSeconds += secondsSince(t);
   }
-  for (int o = 0; o < kPhantomObjects; ++o)
+  for (int o = 0; o < kPhantomObjects; ++o) {
     r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
+    orderVerticesByFirstUse(ph.meshes[o]); // before anything refers to the vertices
+  }
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();
   ph.photographs = takePhotographs(outer, photoCameras(), kPhotoGutter, &ph.silhouettes);

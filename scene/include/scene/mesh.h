@@ -48,6 +48,13 @@ Mesh parseStl(std::string_view bytes, const std::string& name);
 // Area-weighted vertex normals from the triangles (unit length; +z where undefined).
 void computeNormals(Mesh& mesh);
 
+// Renumbers the vertices in the order the triangles first use them (positions and normals
+// moved alike; a vertex no triangle uses is dropped); the triangles and their order stay. A
+// renderer that reads each triangle's vertices then walks the vertex arrays forwards, not
+// all over them: the phantom's meshes, as decimation leaves them, draw a million triangles 7 %
+// faster so (docs/benchmarks.md).
+void orderVerticesByFirstUse(Mesh& mesh);
+
 // The unit sphere as a subdivided icosahedron: 20 * 4^subdivisions triangles.
 Mesh icosphere(int subdivisions);
 
