@@ -206,6 +206,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         swap(b21, b22);
         // Edge e from corner e to corner e + 1: E = dx (y - Ya) - dy (x - Xa) >= 0 inside.
         const VD xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
+        VD ea[3], eb[3], ek[3];
         for (int e = 0; e < 3; ++e) {
           const VD xa = xs[e], ya = ys[e], xb = xs[(e + 1) % 3], yb = ys[(e + 1) % 3];
           const VD dx = hn::Sub(xb, xa), dy = hn::Sub(yb, ya);
@@ -214,10 +215,31 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           const MD topLeft = hn::Or(hn::Lt(dy, zero), hn::And(hn::Eq(dy, zero), hn::Lt(dx, zero)));
           const VD k =
               hn::Sub(hn::Add(hn::Mul(half, hn::Add(a, b)), c), hn::IfThenZeroElse(topLeft, one));
+          ea[e] = a;
+          eb[e] = b;
+          ek[e] = hn::Floor(hn::Mul(k, toPixels));
           hn::Store(hn::DemoteTo(di, a), di, edgeA[e]);
           hn::Store(hn::DemoteTo(di, b), di, edgeB[e]);
-          hn::Store(hn::ConvertTo(dl, hn::Floor(hn::Mul(k, toPixels))), dl, edgeK[e]);
+          hn::Store(hn::ConvertTo(dl, ek[e]), dl, edgeK[e]);
         }
+        // A box of at most kFewCentres centres: each tested (F exact in a double lane, below
+        // 2^50); a triangle covering none of them is dropped, as setup.cpp drops it.
+        const VD w = hn::Add(hn::Sub(maxX, minX), one), h = hn::Add(hn::Sub(maxY, minY), one);
+        const VD centres = hn::Mul(w, h);
+        auto covers = hn::Lt(centres, zero); // none yet
+        for (int c = 0; c < kFewCentres; ++c) {
+          const VD kc = hn::Set(dd, c);
+          const VD j = hn::Floor(hn::Div(kc, w)), i = hn::Sub(kc, hn::Mul(j, w));
+          const VD px = hn::Add(minX, i), py = hn::Add(minY, j);
+          auto inside = hn::Lt(kc, centres);
+          for (int e = 0; e < 3; ++e)
+            inside = hn::And(
+                inside,
+                hn::Ge(hn::Add(hn::Add(hn::Mul(ea[e], px), hn::Mul(eb[e], py)), ek[e]), zero));
+          covers = hn::Or(covers, inside);
+        }
+        const MD few = hn::Le(centres, hn::Set(dd, kFewCentres));
+        kept &= ~bitsOf(dd, hn::AndNot(covers, few));
         // The planes through the snapped corners, relative to the box's first centre.
         const VD px0 = hn::Mul(x0, toPixels), py0 = hn::Mul(y0, toPixels);
         const VD d1x = hn::Sub(hn::Mul(x1, toPixels), px0),

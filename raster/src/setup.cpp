@@ -30,7 +30,8 @@ struct PlaneFitter {
   }
 };
 
-// Sets up one triangle; false when it is culled (counted) or covers no pixel centre.
+// Sets up one triangle; false when it is culled (counted) or covers no pixel centre (its box
+// holds none, or it holds at most kFewCentres and the triangle none of them).
 // xy: the snapped positions; zw(k) gives vertex k's window depth and 1/w, read only
 // for triangles that survive culling.
 template <class DepthAndW>
@@ -80,6 +81,20 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
     s.A[e] = static_cast<int32_t>(A);
     s.B[e] = static_cast<int32_t>(B);
     s.K[e] = floorDivSub(c);
+  }
+  // A box of at most kFewCentres pixel centres (a triangle of a pixel or two) may hold none of
+  // them inside the triangle (a sliver between centres): dropped here, as an empty box is.
+  const int boxW = s.maxX - s.minX + 1, boxH = s.maxY - s.minY + 1;
+  if (boxW * boxH <= kFewCentres) {
+    bool covers = false;
+    for (int k = 0; k < boxW * boxH && !covers; ++k) {
+      const int64_t i = s.minX + k % boxW, j = s.minY + k / boxW;
+      covers = true;
+      for (int e = 0; e < 3; ++e)
+        covers &= int64_t(s.A[e]) * i + int64_t(s.B[e]) * j + s.K[e] >= 0;
+    }
+    if (!covers)
+      return false;
   }
   double px[3], py[3], vz[3], vw[3], vb1[3], vb2[3];
   for (int k = 0; k < 3; ++k) {

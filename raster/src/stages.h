@@ -134,6 +134,11 @@ struct alignas(16) TriangleSetup {
   uint32_t triangle;              // in the draw of its chunk
 };
 
+// A triangle whose box holds at most this many pixel centres is tested against each at setup,
+// and dropped if it covers none: a fifth of the paper's scene's triangles would otherwise be
+// set up, binned and rasterised for nothing.
+inline constexpr int kFewCentres = 4;
+
 struct SetupCounts {
   uint64_t culled = 0; // back faces and zero-area triangles
 };

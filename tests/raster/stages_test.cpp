@@ -277,6 +277,26 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
                     (cull ? count / 10 : count / 100)); // back faces, or zero area
             REQUIRE(wantN > count / 8);
             REQUIRE(wantN + wantCounts.culled < part.refs.size()); // some hold no pixel centre
+            // A record whose box holds at most kFewCentres centres covers one of them.
+            size_t few = 0;
+            for (uint32_t r = 0; r < wantN; ++r) {
+              const TriangleSetup& t = want[r];
+              const int w = t.maxX - t.minX + 1, h = t.maxY - t.minY + 1;
+              if (w * h > kFewCentres)
+                continue;
+              ++few;
+              bool covers = false;
+              for (int j = t.minY; j <= t.maxY; ++j)
+                for (int i = t.minX; i <= t.maxX; ++i) {
+                  bool in = true;
+                  for (int e = 0; e < 3; ++e)
+                    in &= int64_t(t.A[e]) * i + int64_t(t.B[e]) * j + t.K[e] >= 0;
+                  covers |= in;
+                }
+              CAPTURE(r);
+              REQUIRE(covers);
+            }
+            REQUIRE(few > 0);
           }
           for (Isa isa : supportedIsas()) {
             CAPTURE(toString(isa), planes, cull, first, count);
