@@ -51,6 +51,16 @@ Expected reference(const DrawCall& d, const Viewport& vp, const glm::vec3& p) {
   return e;
 }
 
+// A perspective matrix whose eye plane is z = 2, slightly rotated, so that w varies.
+glm::dmat4 slantedPerspective() {
+  glm::dmat4 m(1.0);
+  m[0] = {1.3, 0.1, 0.02, 0.0};
+  m[1] = {-0.2, 1.1, 0.03, 0.0};
+  m[2] = {0.05, 0.07, -1.01, -0.5};
+  m[3] = {0.1, -0.05, 0.9, 1.0};
+  return m;
+}
+
 bool same(float a, float b) {
   return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
 }
@@ -73,13 +83,7 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
 
   DrawCall d;
   d.positions = positions;
-  // A perspective matrix whose eye plane is z = 2, slightly rotated, so that w varies.
-  glm::dmat4 m(1.0);
-  m[0] = {1.3, 0.1, 0.02, 0.0};
-  m[1] = {-0.2, 1.1, 0.03, 0.0};
-  m[2] = {0.05, 0.07, -1.01, -0.5};
-  m[3] = {0.1, -0.05, 0.9, 1.0};
-  d.clipFromObject = m;
+  d.clipFromObject = slantedPerspective();
   d.eyeFromObject = glm::dmat4(1.0);
   d.clipPlanes[1] = {0.3, -1.0, 0.2, 0.4};
   d.clipPlanes[5] = {-0.7, 0.1, 1.0, 1.5};
@@ -237,12 +241,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
   }
   d.positions = positions;
   d.indices = indices;
-  glm::dmat4 m(1.0);
-  m[0] = {1.3, 0.1, 0.02, 0.0};
-  m[1] = {-0.2, 1.1, 0.03, 0.0};
-  m[2] = {0.05, 0.07, -1.01, -0.5};
-  m[3] = {0.1, -0.05, 0.9, 1.0};
-  d.clipFromObject = m;
+  d.clipFromObject = slantedPerspective();
   d.eyeFromObject = glm::dmat4(1.0);
   d.clipPlanes[2] = {0.3, -1.0, 0.2, 0.9};
   const Viewport vp = makeViewport(1024, 768);
