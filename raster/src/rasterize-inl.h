@@ -17,6 +17,7 @@
 #include <hwy/highway.h>
 
 #include "depth-inl.h"
+#include "lanes-inl.h"
 #include "shade-inl.h"
 #include "stages.h"
 
@@ -107,11 +108,7 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
         rgbaV = blendPixels(d, s.blend, rgbaV, hn::GatherIndex(du, color, offset));
       hn::Store(rgbaV, du, rgba);
     }
-    uint8_t bytes[(kMaxN + 7) / 8] = {};
-    hn::StoreMaskBits(d, fmask, bytes);
-    uint64_t bits = 0;
-    for (int b = 0; b < (N + 7) / 8; ++b)
-      bits |= uint64_t(bytes[b]) << (8 * b);
+    uint64_t bits = maskBits(d, fmask);
     written += static_cast<uint64_t>(std::popcount(bits));
     for (; bits; bits &= bits - 1) {
       const int i = std::countr_zero(bits);

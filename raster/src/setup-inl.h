@@ -21,6 +21,7 @@
 
 #include <hwy/highway.h>
 
+#include "lanes-inl.h"
 #include "stages.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -61,11 +62,12 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   if (out.size() < last - first)
     out.resize(last - first);
 
-  // Lane results, read back one kept lane at a time.
-  HWY_ALIGN int32_t edgeA[3][kMaxN], edgeB[3][kMaxN], box[4][kMaxN];
-  HWY_ALIGN int64_t edgeK[3][kMaxN];
-  HWY_ALIGN float plane[4][3][kMaxN];     // depth, 1 / w, b1 / w, b2 / w: p[0], p[1], p[2]
-  HWY_ALIGN uint32_t tri[3 * kMaxN] = {}; // the last, partial group's indices, padded with 0
+  // Lane results, read back one kept lane at a time (written for every group with a kept lane
+  // before it is read; zeroed once so that no compiler need prove it).
+  HWY_ALIGN int32_t edgeA[3][kMaxN] = {}, edgeB[3][kMaxN] = {}, box[4][kMaxN] = {};
+  HWY_ALIGN int64_t edgeK[3][kMaxN] = {};
+  HWY_ALIGN float plane[4][3][kMaxN] = {}; // depth, 1 / w, b1 / w, b2 / w: p[0], p[1], p[2]
+  HWY_ALIGN uint32_t tri[3 * kMaxN] = {};  // the last, partial group's indices, padded with 0
 
   const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
   const VD toPixels = hn::Set(dd, 1.0 / kSubPixels); // exact: a power of two
@@ -73,15 +75,6 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   const VU notFinite = hn::Set(du, kNotFinite);
   const int32_t* xyBase = &v.windowXY[0].x;
   const double* zwBase = &v.windowZW[0].x;
-  // A mask of N lanes (of doubles or 32-bit lanes) as bits.
-  auto bitsOf = [&](auto tag, auto m) {
-    uint8_t bytes[8] = {}; // N <= 64
-    hn::StoreMaskBits(tag, m, bytes);
-    uint64_t bits = 0;
-    for (size_t b = 0; b < (N + 7) / 8; ++b)
-      bits |= uint64_t(bytes[b]) << (8 * b);
-    return bits;
-  };
   // Record s from lane l's results; appended (of submitted triangle t) and binned by emit.
   TriangleSetup s;
   auto fromLane = [&](size_t l) {
@@ -136,8 +129,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
                                  hn::Ne(hn::And(any, notFinite), hn::Zero(du)));
     const auto inside = hn::Eq(any, hn::Zero(du));
     const uint64_t valid = (uint64_t(1) << count) - 1;
-    const uint64_t insideBits = bitsOf(du, inside) & valid;
-    const uint64_t clipBits = valid & ~insideBits & ~bitsOf(du, rejected);
+    const uint64_t insideBits = maskBits(du, inside) & valid;
+    const uint64_t clipBits = valid & ~insideBits & ~maskBits(du, rejected);
     counts.afterClip += static_cast<uint64_t>(std::popcount(insideBits));
     if (insideBits == 0 && clipBits == 0)
       continue;
@@ -160,7 +153,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       MD culled = hn::Eq(area2, zero);
       if (cull)
         culled = hn::Or(culled, back);
-      const uint64_t culledBits = bitsOf(dd, culled) & insideBits;
+      const uint64_t culledBits = maskBits(dd, culled) & insideBits;
       counts.setup.culled += static_cast<uint64_t>(std::popcount(culledBits));
       // The first and last pixel centres inside the box, clamped to the target.
       const VD minXs = hn::Min(hn::Min(x0, x1), x2), maxXs = hn::Max(hn::Max(x0, x1), x2);
@@ -176,7 +169,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       const VD minX = firstCentre(minXs, vp.width), maxX = lastCentre(maxXs, vp.width);
       const VD minY = firstCentre(minYs, vp.height), maxY = lastCentre(maxYs, vp.height);
       const MD empty = hn::Or(hn::Gt(minX, maxX), hn::Gt(minY, maxY));
-      kept = insideBits & ~culledBits & ~bitsOf(dd, empty);
+      kept = insideBits & ~culledBits & ~maskBits(dd, empty);
       if (kept) {
         hn::Store(hn::DemoteTo(di, minX), di, box[0]);
         hn::Store(hn::DemoteTo(di, minY), di, box[1]);
@@ -239,7 +232,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           covers = hn::Or(covers, inside);
         }
         const MD few = hn::Le(centres, hn::Set(dd, kFewCentres));
-        kept &= ~bitsOf(dd, hn::AndNot(covers, few));
+        kept &= ~maskBits(dd, hn::AndNot(covers, few));
         // The planes through the snapped corners, relative to the box's first centre.
         const VD px0 = hn::Mul(x0, toPixels), py0 = hn::Mul(y0, toPixels);
         const VD d1x = hn::Sub(hn::Mul(x1, toPixels), px0),
@@ -263,16 +256,9 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         fit(zw0, b21, b22, plane[3]);
       }
     }
-    if (clipBits == 0) { // the kept lanes in order
-      for (uint64_t b = kept; b; b &= b - 1) {
-        const size_t l = static_cast<size_t>(std::countr_zero(b));
-        fromLane(l);
-        emit(g + static_cast<uint32_t>(l));
-      }
-      continue;
-    }
-    // Kept lanes and the clipper's fans, in submission order.
-    for (size_t l = 0; l < count; ++l) {
+    // The kept lanes and the clipper's fans, in submission order.
+    for (uint64_t b = kept | clipBits; b; b &= b - 1) {
+      const size_t l = static_cast<size_t>(std::countr_zero(b));
       const uint32_t t = g + static_cast<uint32_t>(l);
       if (clipBits >> l & 1) {
         const size_t before = clipped.refs.size();
@@ -281,7 +267,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         for (size_t r = before; r < clipped.refs.size(); ++r)
           if (setupClipped(clipped.clipped[clipped.refs[r].clipped], cull, vp, s, counts.setup))
             emit(t);
-      } else if (kept >> l & 1) {
+      } else {
         fromLane(l);
         emit(t);
       }

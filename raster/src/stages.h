@@ -209,15 +209,17 @@ uint32_t setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transf
 // records, bins and counts are those of clipTriangles then setupTriangles, bit for bit;
 // afterClip gets the triangles the clipper passes on (ClipOutput::refs.size() there), and
 // clipped.needClipping counts as there. Returns the records written.
-struct ClipSetupCounts {
-  uint64_t afterClip = 0;
-  SetupCounts setup;
-};
+struct ClipSetupCounts;
 using ClipSetupTrianglesFn = uint32_t (*)(const DrawCall& draw, const TransformedVertices& v,
                                           const Viewport& vp, uint32_t first, uint32_t last,
                                           const TileGrid& grid, ClipOutput& clipped,
                                           std::vector<TriangleSetup>& out, ChunkBins& bins,
                                           ClipSetupCounts& counts);
+
+struct ClipSetupCounts {
+  uint64_t afterClip = 0; // the triangles the clipper passes on
+  SetupCounts setup;
+};
 
 // Sets up one triangle that the clipper made (all but s.triangle); false when it is culled
 // (counted) or covers no pixel centre.
