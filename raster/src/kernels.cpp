@@ -15,9 +15,15 @@
 HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 
-uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs& in, const TileRect& rect,
-                           Framebuffer& fb) {
-  return rasterizeTriangleImpl(t, in, rect, fb);
+uint64_t rasterizeBin(const TriangleSetup* setups, std::span<const uint32_t> bin,
+                      const DrawCall& draw, ShadeInputs in, const TileRect& rect, Framebuffer& fb) {
+  return rasterizeBinImpl(setups, bin, draw, in, rect, fb);
+}
+
+uint64_t rasterizeBinAnyState(const TriangleSetup* setups, std::span<const uint32_t> bin,
+                              const DrawCall& draw, ShadeInputs in, const TileRect& rect,
+                              Framebuffer& fb) {
+  return rasterizeBinT<false>(setups, bin, draw, in, rect, fb);
 }
 
 void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
@@ -44,20 +50,23 @@ Kernels kernels(Isa isa) {
   switch (isa) {
 #if HWY_TARGETS & HWY_SCALAR
   case Isa::Scalar:
-    return {&N_SCALAR::transformVertices, &N_SCALAR::clipSetupTriangles,
-            &N_SCALAR::rasterizeTriangle};
+    return {&N_SCALAR::transformVertices, &N_SCALAR::clipSetupTriangles, &N_SCALAR::rasterizeBin,
+            &N_SCALAR::rasterizeBinAnyState};
 #endif
 #if HWY_TARGETS & HWY_SSE4
   case Isa::Sse4:
-    return {&N_SSE4::transformVertices, &N_SSE4::clipSetupTriangles, &N_SSE4::rasterizeTriangle};
+    return {&N_SSE4::transformVertices, &N_SSE4::clipSetupTriangles, &N_SSE4::rasterizeBin,
+            &N_SSE4::rasterizeBinAnyState};
 #endif
 #if HWY_TARGETS & HWY_AVX2
   case Isa::Avx2:
-    return {&N_AVX2::transformVertices, &N_AVX2::clipSetupTriangles, &N_AVX2::rasterizeTriangle};
+    return {&N_AVX2::transformVertices, &N_AVX2::clipSetupTriangles, &N_AVX2::rasterizeBin,
+            &N_AVX2::rasterizeBinAnyState};
 #endif
 #if HWY_TARGETS & HWY_AVX3
   case Isa::Avx512:
-    return {&N_AVX3::transformVertices, &N_AVX3::clipSetupTriangles, &N_AVX3::rasterizeTriangle};
+    return {&N_AVX3::transformVertices, &N_AVX3::clipSetupTriangles, &N_AVX3::rasterizeBin,
+            &N_AVX3::rasterizeBinAnyState};
 #endif
   default:
     break;

@@ -10,7 +10,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <hwy/cache_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -29,12 +28,6 @@ double msSince(Clock::time_point t0) {
 
 constexpr uint32_t kTrianglesPerChunk = 4096;
 constexpr size_t kVerticesPerChunk = 4096;
-constexpr size_t kPrefetchAhead = 8; // set-up records ahead in a tile's list
-// The triangle's indices this many records ahead, and its normals (read from the indices
-// prefetched before) this many: a frame of a million triangles draws 5 % faster (the
-// headline's vertices stay in cache and it is unchanged; docs/benchmarks.md).
-constexpr size_t kIndicesAhead = 4, kNormalsAhead = 2;
-
 // Clears the n pixels of the internal arrays from `first` on.
 void fillPixels(Framebuffer& fb, size_t first, size_t n, const ClearValues& clear) {
   std::fill_n(fb.colorData() + first, n, clear.rgba);
@@ -345,25 +338,7 @@ uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCa
     in.normals = d.normals.data();
     in.uvs = d.uvs.data();
     in.light = lights[clipParts[c].draw];
-    for (size_t j = 0; j < bin.size(); ++j) {
-      // The records were streamed to memory by setup: ask for a later one early.
-      if (j + kPrefetchAhead < bin.size()) {
-        const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kPrefetchAhead]]);
-        hwy::Prefetch(ahead);
-        hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
-      }
-      if (j + kIndicesAhead < bin.size())
-        hwy::Prefetch(&d.indices[3 * size_t(setups[bin[j + kIndicesAhead]].triangle)]);
-      if (in.hasNormals && j + kNormalsAhead < bin.size()) {
-        const uint32_t* ahead = &d.indices[3 * size_t(setups[bin[j + kNormalsAhead]].triangle)];
-        for (int k = 0; k < 3; ++k)
-          hwy::Prefetch(&d.normals[ahead[k]]);
-      }
-      const TriangleSetup& t = setups[bin[j]];
-      in.idx = &d.indices[3 * size_t(t.triangle)];
-      in.primitiveId = d.primitiveBase + t.triangle;
-      written += kernel.rasterizeTriangle(t, in, rect, fb);
-    }
+    written += kernel.rasterizeBin(setups, bin, d, in, rect, fb);
   }
   return written;
 }

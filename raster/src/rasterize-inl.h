@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <span>
 
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "depth-inl.h"
@@ -43,7 +45,7 @@ inline bool isSmall(const TriangleSetup& t) {
 // classification, one coverage test per group, the depth values gathered across blocks,
 // and the passing fragments written one by one. The same integers and the same floating-point
 // operations as the block path, lane for lane, so the result is the same bit for bit.
-template <class D>
+template <bool kCommon, class D>
 HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInputs& in, int x0,
                                    int x1, int y0, int y1, Framebuffer& fb) {
   const hn::RebindToSigned<D> di;
@@ -52,8 +54,8 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   using VI = hn::Vec<decltype(di)>;
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(float);
   const int N = static_cast<int>(hn::Lanes(d));
-  const DrawState& s = *in.state;
-  const bool writeDepth = s.depthTest && s.depthWrite;
+  const Modes<kCommon> m{*in.state, in};
+  const bool writeDepth = m.writeDepth();
   float* depth = fb.depthData();
   uint32_t* color = fb.colorData();
   uint32_t* prim = fb.primData();
@@ -91,9 +93,9 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
     const V y = hn::Add(hn::ConvertTo(d, hn::Sub(py, hn::Set(di, t.minY))), half);
     auto fmask = hn::RebindMask(d, mask);
     const V z = depthAt(d, t.depth, x, y);
-    if (s.depthTest) {
+    if (m.depthTest()) {
       const V stored = hn::GatherIndex(d, depth, offset);
-      fmask = hn::And(fmask, depthPasses(d, s.depthFunc, z, stored));
+      fmask = hn::And(fmask, depthPasses(d, m.depthFunc(), z, stored));
       if (hn::AllFalse(d, fmask))
         continue;
     }
@@ -102,10 +104,10 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
     HWY_ALIGN uint32_t rgba[kMaxN];
     hn::Store(offset, di, off);
     hn::Store(z, d, zs);
-    if (s.colorWrite) {
-      auto rgbaV = shadePixels(d, t, in, x, y);
-      if (s.blend != Blend::None) // lanes outside the box read the box's first pixel
-        rgbaV = blendPixels(d, s.blend, rgbaV, hn::GatherIndex(du, color, offset));
+    if (m.colorWrite()) {
+      auto rgbaV = shadePixels<kCommon>(d, t, in, x, y);
+      if (m.blend() != Blend::None) // lanes outside the box read the box's first pixel
+        rgbaV = blendPixels(d, m.blend(), rgbaV, hn::GatherIndex(du, color, offset));
       hn::Store(rgbaV, du, rgba);
     }
     uint64_t bits = maskBits(d, fmask);
@@ -114,16 +116,17 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
       const int i = std::countr_zero(bits);
       if (writeDepth)
         depth[off[i]] = zs[i];
-      if (s.blend == Blend::None)
+      if (m.blend() == Blend::None)
         prim[off[i]] = in.primitiveId;
-      if (s.colorWrite)
+      if (m.colorWrite())
         color[off[i]] = rgba[i];
     }
   }
   return written;
 }
 
-inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs& in,
+template <bool kCommon>
+HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs& in,
                                       const TileRect& rect, Framebuffer& fb) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
@@ -137,9 +140,9 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
   if (x0 >= x1 || y0 >= y1)
     return 0;
   if (N >= 4 && x1 - x0 <= N && isSmall(t))
-    return rasterizeSmall(d, t, in, x0, x1, y0, y1, fb);
-  const DrawState& s = *in.state;
-  const bool writeDepth = s.depthTest && s.depthWrite;
+    return rasterizeSmall<kCommon>(d, t, in, x0, x1, y0, y1, fb);
+  const Modes<kCommon> m{*in.state, in};
+  const bool writeDepth = m.writeDepth();
   const VI prim = hn::Set(di, static_cast<int32_t>(in.primitiveId));
   const VI iota = hn::Iota(di, 0);
   uint64_t written = 0;
@@ -200,28 +203,70 @@ inline uint64_t rasterizeTriangleImpl(const TriangleSetup& t, const ShadeInputs&
         const V y = hn::Add(hn::ConvertTo(d, hn::Add(dy, hn::Set(di, ry))), half);
         auto fmask = hn::RebindMask(d, mask);
         const V z = depthAt(d, t.depth, x, y);
-        if (s.depthTest) { // early depth test, before any attribute work
+        if (m.depthTest()) { // early depth test, before any attribute work
           const V stored = hn::LoadU(d, depth + p);
-          fmask = hn::And(fmask, depthPasses(d, s.depthFunc, z, stored));
+          fmask = hn::And(fmask, depthPasses(d, m.depthFunc(), z, stored));
           if (hn::AllFalse(d, fmask))
             continue;
           if (writeDepth)
             hn::BlendedStore(z, fmask, d, depth + p);
         }
         const auto umask = hn::RebindMask(du, fmask);
-        if (s.blend == Blend::None) {
+        if (m.blend() == Blend::None) {
           hn::BlendedStore(hn::BitCast(du, prim), umask, du, primOut + p);
-          if (s.colorWrite)
-            hn::BlendedStore(shadePixels(d, t, in, x, y), umask, du, color + p);
-        } else if (s.colorWrite) {
-          const auto blended =
-              blendPixels(d, s.blend, shadePixels(d, t, in, x, y), hn::LoadU(du, color + p));
+          if (m.colorWrite())
+            hn::BlendedStore(shadePixels<kCommon>(d, t, in, x, y), umask, du, color + p);
+        } else if (m.colorWrite()) {
+          const auto blended = blendPixels(d, m.blend(), shadePixels<kCommon>(d, t, in, x, y),
+                                           hn::LoadU(du, color + p));
           hn::BlendedStore(blended, umask, du, color + p);
         }
         written += hn::CountTrue(d, fmask);
       }
     }
   return written;
+}
+
+// The set-up records ahead in the bin whose cache lines are asked for early: the record (setup
+// streamed it to memory), the triangle's indices, and its normals (read from the indices
+// prefetched before). A frame of a million triangles draws 5 % faster for the last two (the
+// headline's vertices stay in cache; docs/benchmarks.md).
+inline constexpr size_t kRecordsAhead = 8, kIndicesAhead = 4, kNormalsAhead = 2;
+
+template <bool kCommon>
+HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const uint32_t> bin,
+                                  const DrawCall& draw, ShadeInputs& in, const TileRect& rect,
+                                  Framebuffer& fb) {
+  const uint32_t* indices = draw.indices.data();
+  const glm::vec3* normals = draw.normals.data();
+  uint64_t written = 0;
+  for (size_t j = 0; j < bin.size(); ++j) {
+    if (j + kRecordsAhead < bin.size()) {
+      const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kRecordsAhead]]);
+      hwy::Prefetch(ahead);
+      hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
+    }
+    if (j + kIndicesAhead < bin.size())
+      hwy::Prefetch(&indices[3 * size_t(setups[bin[j + kIndicesAhead]].triangle)]);
+    if (in.hasNormals && j + kNormalsAhead < bin.size()) {
+      const uint32_t* ahead = &indices[3 * size_t(setups[bin[j + kNormalsAhead]].triangle)];
+      for (int k = 0; k < 3; ++k)
+        hwy::Prefetch(&normals[ahead[k]]);
+    }
+    const TriangleSetup& t = setups[bin[j]];
+    in.idx = &indices[3 * size_t(t.triangle)];
+    in.primitiveId = draw.primitiveBase + t.triangle;
+    written += rasterizeTriangle<kCommon>(t, in, rect, fb);
+  }
+  return written;
+}
+
+inline uint64_t rasterizeBinImpl(const TriangleSetup* setups, std::span<const uint32_t> bin,
+                                 const DrawCall& draw, ShadeInputs in, const TileRect& rect,
+                                 Framebuffer& fb) {
+  if (isCommonState(draw.state, in))
+    return rasterizeBinT<true>(setups, bin, draw, in, rect, fb);
+  return rasterizeBinT<false>(setups, bin, draw, in, rect, fb);
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

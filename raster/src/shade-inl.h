@@ -190,14 +190,15 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> packColor(D d, const Rgba<D>& c) {
                 hn::Or(hn::ShiftLeft<16>(channel(c.b)), hn::ShiftLeft<24>(channel(c.a))));
 }
 
-// The colour of the lanes' pixels, packed.
-template <class D, class V = hn::Vec<D>>
+// The colour of the lanes' pixels, packed (kCommon: see Modes).
+template <bool kCommon, class D, class V = hn::Vec<D>>
 HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup& t,
                                                         const ShadeInputs& in, V x, V y) {
   const DrawState& s = *in.state;
+  const Modes<kCommon> m{s, in};
   const V k255 = hn::Set(d, 255.0f);
   Rgba<D> c;
-  if (s.shading == Shading::Flat) {
+  if (m.shading() == Shading::Flat) {
     c.r = hn::Set(d, s.color.r * 255.0f);
     c.g = hn::Set(d, s.color.g * 255.0f);
     c.b = hn::Set(d, s.color.b * 255.0f);
@@ -205,13 +206,13 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     return packColor(d, c);
   }
   const Bary<D> b = interpolateBary(d, t, x, y);
-  if (s.shading == Shading::Textured) {
+  if (m.shading() == Shading::Textured) {
     c = sampleTexture(d, t, in, b, x, y);
     c.r = hn::Mul(c.r, hn::Set(d, s.color.r));
     c.g = hn::Mul(c.g, hn::Set(d, s.color.g));
     c.b = hn::Mul(c.b, hn::Set(d, s.color.b));
     c.a = hn::Mul(c.a, hn::Set(d, s.color.a));
-  } else if (!in.hasColors) { // the draw's colour, exactly
+  } else if (!m.hasColors()) { // the draw's colour, exactly
     c.r = hn::Set(d, s.color.r * 255.0f);
     c.g = hn::Set(d, s.color.g * 255.0f);
     c.b = hn::Set(d, s.color.b * 255.0f);
@@ -224,7 +225,7 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.b = hn::Mul(mix3(d, b, c0.b, c1.b, c2.b), k255);
     c.a = hn::Mul(mix3(d, b, c0.a, c1.a, c2.a), k255);
   }
-  if ((s.shading == Shading::Lambert || s.shading == Shading::Textured) && in.hasNormals) {
+  if ((m.shading() == Shading::Lambert || m.shading() == Shading::Textured) && m.hasNormals()) {
     const V f = lambertFactor(d, in, b);
     c.r = hn::Mul(c.r, f);
     c.g = hn::Mul(c.g, f);

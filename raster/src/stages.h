@@ -263,14 +263,45 @@ struct TileRect {
   int x0, y0, x1, y1; // pixels [x0, x1) x [y0, y1), x0 and y0 multiples of 8
 };
 
-// Draws one triangle into the part of fb inside rect. Returns fragments written.
-using RasterizeTriangleFn = uint64_t (*)(const TriangleSetup& tri, const ShadeInputs& in,
-                                         const TileRect& rect, Framebuffer& fb);
-// The kernels of one SIMD target.
+// What the rasterise and shade kernels branch on, per fragment group. The kernels are compiled
+// twice: for any state (kCommon false: every value read from the draw), and for the common one,
+// the paper's and the benchmark's draw (kCommon true: the values below are constants, so the
+// branches and the reloads of the state go): the depth test Less with depth writes, colour
+// written unblended, Lambert shading of the draw's colour with vertex normals. Both compile the
+// same operations for the same state, so their pixels are the same bit for bit.
+template <bool kCommon>
+struct Modes {
+  const DrawState& s;
+  const ShadeInputs& in;
+  bool depthTest() const { return kCommon || s.depthTest; }
+  bool writeDepth() const { return kCommon || (s.depthTest && s.depthWrite); }
+  DepthFunc depthFunc() const { return kCommon ? DepthFunc::Less : s.depthFunc; }
+  bool colorWrite() const { return kCommon || s.colorWrite; }
+  Blend blend() const { return kCommon ? Blend::None : s.blend; }
+  Shading shading() const { return kCommon ? Shading::Lambert : s.shading; }
+  bool hasColors() const { return !kCommon && in.hasColors; }
+  bool hasNormals() const { return kCommon || in.hasNormals; }
+};
+// Whether the draw's state is the one Modes<true> fixes.
+inline bool isCommonState(const DrawState& s, const ShadeInputs& in) {
+  return s.depthTest && s.depthFunc == DepthFunc::Less && s.depthWrite && s.colorWrite &&
+         s.blend == Blend::None && s.shading == Shading::Lambert && !in.hasColors && in.hasNormals;
+}
+
+// Draws the set-up records that `bin` lists (indices into setups, in submission order) of one
+// draw into the part of fb inside rect. `in` holds the draw's inputs; the kernel sets its idx and
+// primitiveId per triangle. Returns the fragments written.
+using RasterizeBinFn = uint64_t (*)(const TriangleSetup* setups, std::span<const uint32_t> bin,
+                                    const DrawCall& draw, ShadeInputs in, const TileRect& rect,
+                                    Framebuffer& fb);
+// The kernels of one SIMD target. rasterizeBinAnyState is the rasterise kernel compiled for any
+// state (Modes<false>), which rasterizeBin runs for every state but the common one: the tests hold
+// the common one to it.
 struct Kernels {
   TransformVerticesFn transformVertices;
   ClipSetupTrianglesFn clipSetupTriangles;
-  RasterizeTriangleFn rasterizeTriangle;
+  RasterizeBinFn rasterizeBin;
+  RasterizeBinFn rasterizeBinAnyState;
 };
 Kernels kernels(Isa isa);
 

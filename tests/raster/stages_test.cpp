@@ -346,3 +346,95 @@ TEST_CASE("the fused clip and setup kernels report the first index out of range,
         "draw call 4: index 7 is out of range (3 vertices)");
   }
 }
+
+TEST_CASE("the rasterise kernel compiled for the common state draws what the one for any state "
+          "draws, bit for bit",
+          "[raster][isa]") {
+  // Lambert with normals, depth Less, unblended: the state Modes<true> fixes. Triangles of one
+  // to a few pixels (the small path) and of tens (the block path), overlapping, and some drawn
+  // twice, so that a tie at equal depth decides which primitive id stays.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
+  std::vector<glm::vec3> positions, normals;
+  std::vector<uint32_t> indices;
+  for (int t = 0; t < 3000; ++t) {
+    if (t > 0 && rng() % 6 == 0) { // an earlier triangle again
+      const size_t k = rng() % (indices.size() / 3);
+      indices.insert(indices.end(), indices.begin() + 3 * k, indices.begin() + 3 * k + 3);
+      continue;
+    }
+    const float r = rng() % 4 == 0 ? 0.15f : 0.012f;
+    const glm::vec3 c(around(0.9f), around(0.9f), around(0.8f));
+    for (int k = 0; k < 3; ++k) {
+      positions.push_back(c + glm::vec3(around(r), around(r), around(r)));
+      normals.push_back(glm::vec3(around(1.0f), around(1.0f), around(1.0f)));
+      indices.push_back(static_cast<uint32_t>(positions.size() - 1));
+    }
+  }
+  DrawCall d;
+  d.positions = positions;
+  d.normals = normals;
+  d.indices = indices;
+  d.clipFromObject = slantedPerspective();
+  d.primitiveBase = 100;
+  d.state.shading = Shading::Lambert;
+  d.state.color = {0.9f, 0.7f, 0.5f, 1.0f};
+  d.state.lightDirection = {0.3f, 0.5f, 0.8f};
+  const int width = 256, height = 192;
+  const Viewport vp = makeViewport(width, height);
+  const TileGrid grid = makeTileGrid(64, width, height);
+  const size_t n = positions.size(), tiles = size_t(grid.tilesX) * grid.tilesY;
+  TransformedVertices tv;
+  tv.clip.resize(n);
+  tv.outcodes.resize(n);
+  tv.windowXY.resize(n);
+  tv.windowZW.resize(n);
+  kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
+  ClipOutput clipped;
+  std::vector<TriangleSetup> setups;
+  ChunkBins bins;
+  ClipSetupCounts counts;
+  kernels(Isa::Scalar)
+      .clipSetupTriangles(d, tv, vp, 0, static_cast<uint32_t>(indices.size() / 3), grid, clipped,
+                          setups, bins, counts);
+  bins.sortByTile(tiles);
+  ShadeInputs in{};
+  in.state = &d.state;
+  in.normals = normals.data();
+  in.hasNormals = true;
+  in.light = glm::normalize(d.state.lightDirection);
+  REQUIRE(isCommonState(d.state, in));
+  for (Isa isa : supportedIsas()) {
+    CAPTURE(toString(isa));
+    auto draw = [&](RasterizeBinFn kernel, uint64_t& written) {
+      Framebuffer fb(width, height);
+      fb.clear();
+      written = 0;
+      for (size_t tile = 0; tile < tiles; ++tile) {
+        const int tx = static_cast<int>(tile % grid.tilesX);
+        const int ty = static_cast<int>(tile / grid.tilesX);
+        const TileRect rect{tx * 64, ty * 64, std::min(width, tx * 64 + 64),
+                            std::min(height, ty * 64 + 64)};
+        written += kernel(setups.data(), bins.tile(tile), d, in, rect, fb);
+      }
+      return fb;
+    };
+    uint64_t writtenCommon = 0, writtenAny = 0;
+    const Framebuffer common = draw(kernels(isa).rasterizeBin, writtenCommon);
+    const Framebuffer any = draw(kernels(isa).rasterizeBinAnyState, writtenAny);
+    REQUIRE(writtenCommon == writtenAny);
+    REQUIRE(writtenAny > 20000); // most of the image, some pixels written more than once
+    size_t covered = 0;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        CAPTURE(x, y);
+        REQUIRE(common.color(x, y) == any.color(x, y));
+        REQUIRE(std::bit_cast<uint32_t>(common.depth(x, y)) ==
+                std::bit_cast<uint32_t>(any.depth(x, y)));
+        REQUIRE(common.primitive(x, y) == any.primitive(x, y));
+        covered += any.primitive(x, y) != kNoPrimitive;
+      }
+    REQUIRE(covered > size_t(width) * height / 4);
+  }
+}
