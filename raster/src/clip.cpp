@@ -6,6 +6,7 @@
 // triangles is always cut from the same end (the one nearer the plane; see intersect),
 // so both get bit-identical points and the mesh stays watertight.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -43,12 +44,13 @@ double planeDistance(const PolyVertex& v, int plane, const Viewport& vp) {
   }
 }
 
-bool lexLess(const PolyVertex& a, const PolyVertex& b) {
+// The user distances past the draw's last enabled plane (nUser) are 0 in every vertex, so
+// they are neither compared nor interpolated.
+bool lexLess(const PolyVertex& a, const PolyVertex& b, int nUser) {
   for (int k = 0; k < 4; ++k)
     if (a.clip[k] != b.clip[k])
       return a.clip[k] < b.clip[k];
-  return std::lexicographical_compare(a.user, a.user + kMaxClipPlanes, b.user,
-                                      b.user + kMaxClipPlanes);
+  return std::lexicographical_compare(a.user, a.user + nUser, b.user, b.user + nUser);
 }
 
 // The point where the edge a-b crosses the plane (da, db: distances, opposite signs),
@@ -57,15 +59,16 @@ bool lexLess(const PolyVertex& a, const PolyVertex& b) {
 // (w = 4e36 at one end, 9e-36 at the other) and a + t (b - a) cancels to w = 0; from the
 // near end the step is small and nothing cancels. Both triangles that share an edge see
 // the same ends and distances, so they cut it from the same end, to the same point.
-PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double db) {
-  if (std::abs(db) < std::abs(da) || (std::abs(db) == std::abs(da) && lexLess(b, a)))
-    return intersect(b, db, a, da);
+PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double db, int nUser) {
+  if (std::abs(db) < std::abs(da) || (std::abs(db) == std::abs(da) && lexLess(b, a, nUser)))
+    return intersect(b, db, a, da, nUser);
   const double t = da / (da - db);
   PolyVertex r;
   r.clip = a.clip + t * (b.clip - a.clip);
   r.bary = a.bary + t * (b.bary - a.bary);
-  for (int i = 0; i < kMaxClipPlanes; ++i)
+  for (int i = 0; i < nUser; ++i)
     r.user[i] = a.user[i] + t * (b.user[i] - a.user[i]);
+  std::fill(r.user + nUser, r.user + kMaxClipPlanes, 0.0);
   return r;
 }
 
@@ -79,11 +82,13 @@ void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const View
   PolyVertex* in = bufA;
   PolyVertex* next = bufB;
   int n = 3;
+  const int nUser =
+      static_cast<int>(std::bit_width(draw.clipPlaneMask & ((1u << kMaxClipPlanes) - 1)));
   for (int k = 0; k < 3; ++k) {
     in[k].clip = glm::dvec4(v.clip[idx[k]]);
     in[k].bary = glm::dvec3(kCornerBary[k]);
     for (int i = 0; i < kMaxClipPlanes; ++i)
-      in[k].user[i] = draw.clipPlaneMask ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
+      in[k].user[i] = i < nUser ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
   }
   const uint32_t planes = v.outcodes[idx[0]] | v.outcodes[idx[1]] | v.outcodes[idx[2]];
   for (int p = 0; p < kAllPlanes && n >= 3; ++p) {
@@ -97,7 +102,7 @@ void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const View
       if (da >= 0.0)
         next[m++] = a;
       if ((da >= 0.0) != (db >= 0.0))
-        next[m++] = intersect(a, da, b, db);
+        next[m++] = intersect(a, da, b, db, nUser);
     }
     std::swap(in, next);
     n = m;
