@@ -42,14 +42,37 @@ HWY_INLINE hn::Mask<D> depthPasses(D d, DepthFunc f, V z, V stored) {
     return hn::Le(z, stored);
   case DepthFunc::Greater:
     return hn::Gt(z, stored);
-  case DepthFunc::NotEqual:
-    return hn::Ne(z, stored);
+  case DepthFunc::NotEqual: // unordered, as C++'s != (Highway's Ne is ordered on some targets)
+    return hn::Not(hn::Eq(z, stored));
   case DepthFunc::GreaterEqual:
     return hn::Ge(z, stored);
   case DepthFunc::Always:
     break;
   }
   return hn::FirstN(d, hn::Lanes(d));
+}
+
+// depthPasses for one pixel.
+inline bool depthPassesOne(DepthFunc f, float z, float stored) {
+  switch (f) {
+  case DepthFunc::Never:
+    return false;
+  case DepthFunc::Less:
+    return z < stored;
+  case DepthFunc::Equal:
+    return z == stored;
+  case DepthFunc::LessEqual:
+    return z <= stored;
+  case DepthFunc::Greater:
+    return z > stored;
+  case DepthFunc::NotEqual:
+    return !(z == stored);
+  case DepthFunc::GreaterEqual:
+    return z >= stored;
+  case DepthFunc::Always:
+    break;
+  }
+  return true;
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

@@ -91,26 +91,31 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
                               hn::Add(hn::ShiftLeft<3>(hn::And(py, k7)), hn::And(px, k7)));
     const V x = hn::Add(hn::ConvertTo(d, hn::Sub(px, hn::Set(di, t.minX))), half);
     const V y = hn::Add(hn::ConvertTo(d, hn::Sub(py, hn::Set(di, t.minY))), half);
-    auto fmask = hn::RebindMask(d, mask);
     const V z = depthAt(d, t.depth, x, y);
-    if (m.depthTest()) {
-      const V stored = hn::GatherIndex(d, depth, offset);
-      fmask = hn::And(fmask, depthPasses(d, m.depthFunc(), z, stored));
-      if (hn::AllFalse(d, fmask))
-        continue;
-    }
     HWY_ALIGN int32_t off[kMaxN];
     HWY_ALIGN float zs[kMaxN];
     HWY_ALIGN uint32_t rgba[kMaxN];
     hn::Store(offset, di, off);
     hn::Store(z, d, zs);
+    uint64_t bits = maskBits(di, mask);
+    if (m.depthTest()) {
+      // The covered pixels' stored depths one by one: a few per triangle, fewer loads than a
+      // gather of every lane. The same comparison as depthPasses, lane for lane.
+      uint64_t pass = 0;
+      for (uint64_t b = bits; b; b &= b - 1) {
+        const int i = std::countr_zero(b);
+        pass |= uint64_t(depthPassesOne(m.depthFunc(), zs[i], depth[off[i]])) << i;
+      }
+      if (pass == 0)
+        continue;
+      bits = pass;
+    }
     if (m.colorWrite()) {
       auto rgbaV = shadePixels<kCommon>(d, t, in, x, y);
       if (m.blend() != Blend::None) // lanes outside the box read the box's first pixel
         rgbaV = blendPixels(d, m.blend(), rgbaV, hn::GatherIndex(du, color, offset));
       hn::Store(rgbaV, du, rgba);
     }
-    uint64_t bits = maskBits(d, fmask);
     written += static_cast<uint64_t>(std::popcount(bits));
     for (; bits; bits &= bits - 1) {
       const int i = std::countr_zero(bits);

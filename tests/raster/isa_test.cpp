@@ -2,6 +2,7 @@
 // output bit for bit (TESTING.md, test 11 and "Determinism").
 #include <bit>
 #include <cstring>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -107,6 +108,42 @@ TEST_CASE("tiny triangles across block and tile edges, under every depth functio
         requireIdentical(ref.fb, r.fb);
         REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
       }
+  }
+}
+
+TEST_CASE("NotEqual against a depth buffer cleared to NaN passes on every ISA, as C++'s !=",
+          "[raster][isa]") {
+  // Highway's Ne is ordered on AVX2 and AVX-512 (NaN compares not-unequal) and unordered on SSE4
+  // and the scalar target; the depth test is !(z == stored) on all of them.
+  const int W = 48, H = 40;
+  const glm::dmat4 m = clipFromWindow(W, H);
+  Mesh mesh;
+  mesh.triangle({2.0f, 2.0f, 0.1f}, {30.0f, 4.0f, 0.2f}, {10.0f, 35.0f, 0.3f}); // block path
+  for (int i = 0; i < 12; ++i) {                                                // small path
+    const float x = 32.0f + float(i % 3) * 4.5f, y = 3.0f + float(i / 3) * 9.0f;
+    mesh.triangle({x, y, 0.2f}, {x + 3.2f, y + 0.4f, 0.3f}, {x + 1.1f, y + 3.7f, 0.1f});
+  }
+  const DrawState s{.depthFunc = DepthFunc::NotEqual, .shading = Shading::Flat};
+  auto draw = [&](Isa isa) {
+    Render r{Framebuffer(W, H), {}};
+    r.fb.clear(packRgba8(0, 0, 0, 255), std::numeric_limits<float>::quiet_NaN());
+    Rasterizer rasterizer({.isa = isa, .threads = 1});
+    const std::vector<DrawCall> draws{mesh.draw(m, s)};
+    r.stats = rasterizer.draw(r.fb, draws);
+    return r;
+  };
+  const Render ref = draw(Isa::Scalar);
+  size_t covered = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      covered += ref.fb.primitive(x, y) != kNoPrimitive;
+  REQUIRE(covered > 300);
+  REQUIRE(ref.stats.pixelsShaded == covered); // every covered pixel passed
+  for (Isa isa : supportedIsas()) {
+    INFO(toString(isa));
+    const Render r = draw(isa);
+    requireIdentical(ref.fb, r.fb);
+    REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
   }
 }
 
