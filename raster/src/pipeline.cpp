@@ -298,10 +298,14 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   }
   std::vector<double> taskMs(profile ? tiles : 0);
   const auto l0 = Clock::now();
-  tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
-    task(taskMs, tile,
-         [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, tiles, 1),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t tile = range.begin(); tile != range.end(); ++tile)
+          task(taskMs, tile,
+               [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
+      },
+      tbb::simple_partitioner());
   if (profile)
     summarise(stats.profile[2], taskMs, msSince(l0));
   for (uint64_t w : written)
