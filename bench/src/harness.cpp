@@ -262,7 +262,8 @@ void keepFreedMemory() {
 template <class Frame>
 double timedFrame(const Options& o, Frame&& frame) {
   std::this_thread::sleep_for(std::chrono::milliseconds(o.pauseMs));
-  for (int k = 0; k < o.leadIn; ++k)
+  const auto l0 = Clock::now();
+  for (int k = 0; k < o.leadIn || (o.leadIn > 0 && msSince(l0) < o.leadInMs); ++k)
     frame();
   const auto t0 = Clock::now();
   frame();

@@ -32,7 +32,8 @@ std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
   return rows;
 }
 
-const std::string kTiny = " --frames 1 --warmup 0 --max-triangles 2000 --no-progress";
+const std::string kTiny =
+    " --frames 1 --warmup 0 --lead-in-ms 0 --max-triangles 2000 --no-progress";
 
 // rtb bench with a sweep's flag, tiny, into `out`.
 testutil::Run tinyBench(const std::string& sweep, const fs::path& out) {
@@ -75,7 +76,8 @@ TEST_CASE("rtb bench --quick, tiny: the CSV and the machine report", "[tools][be
     CHECK(m.contains(k));
   CHECK_THAT(m.at("gl_renderer").get<std::string>(), Catch::Contains("llvmpipe"));
   CHECK(m.at("rows").get<size_t>() == rows.size() - 1);
-  CHECK(m.at("lead_in").get<int>() == 1); // each timed frame right after an untimed one
+  CHECK(m.at("lead_in").get<int>() == 1);    // each timed frame right after an untimed one
+  CHECK(m.at("lead_in_ms").get<int>() == 0); // as given (kTiny)
 }
 
 TEST_CASE("rtb bench --shard: the slices make the whole sweep", "[tools][bench]") {
@@ -108,8 +110,8 @@ TEST_CASE("rtb bench: bad options are bad input", "[tools][bench]") {
   const fs::path out = s.dir / "b";
   for (const std::string& args :
        {std::string("--shard 2/2"), std::string("--shard 1"), std::string("--quick --full"),
-        std::string("--frames 0"), std::string("--lead-in -1"), std::string("--amdahl --shard 0/2"),
-        std::string("--amdahl --full")}) {
+        std::string("--frames 0"), std::string("--lead-in -1"), std::string("--lead-in-ms -1"),
+        std::string("--amdahl --shard 0/2"), std::string("--amdahl --full")}) {
     const testutil::Run r = rtb("bench " + args + " --out \"" + out.string() + "\"");
     INFO(args << ": " << r.err);
     CHECK(r.exitCode == 2);

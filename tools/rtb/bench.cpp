@@ -22,6 +22,8 @@ std::string runBench(const BenchRequest& req) {
     o.warmup = req.warmup;
   if (req.leadIn >= 0)
     o.leadIn = req.leadIn;
+  if (req.leadInMs >= 0)
+    o.leadInMs = req.leadInMs;
   o.maxTriangles = req.maxTriangles;
   o.progress = req.progress;
   if (const char* p = std::getenv("RTB_BENCH_PAUSE_MS"))
@@ -31,6 +33,8 @@ std::string runBench(const BenchRequest& req) {
     nlohmann::ordered_json j = bench::machine();
     j["frames"] = o.frames;
     j["warmup"] = o.warmup;
+    j["lead_in"] = o.leadIn;
+    j["lead_in_ms"] = o.leadInMs;
     j["max_triangles"] = o.maxTriangles;
     j["groups"] = nlohmann::ordered_json::array();
     std::string text = "rtb bench --amdahl: where more cores stop helping (docs/benchmarks.md)";
@@ -62,6 +66,7 @@ std::string runBench(const BenchRequest& req) {
     j["frames"] = o.frames;
     j["warmup"] = o.warmup;
     j["lead_in"] = o.leadIn;
+    j["lead_in_ms"] = o.leadInMs;
     j["pause_ms"] = o.pauseMs;
     j["max_triangles"] = o.maxTriangles;
     j["rows"] = rows.size();

@@ -8,7 +8,7 @@ namespace rtb {
 struct BenchRequest {
   std::string sweep = "quick"; // "quick", "headline", "full", "adaptive" or "amdahl"
   std::string outDir = "out/bench";
-  int frames = 0, warmup = -1, leadIn = -1; // 0 / -1 / -1: the sweep's defaults
+  int frames = 0, warmup = -1, leadIn = -1, leadInMs = -1; // 0 / -1 ...: the sweep's defaults
   uint64_t maxTriangles = 0;
   int shardIndex = 0, shardCount = 1;
   bool progress = true;

@@ -323,6 +323,10 @@ Command addBench(CLI::App& app) {
                   "Untimed frames right before each timed frame (default 1; 0: timed frames "
                   "start after the pause, their threads asleep)")
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--lead-in-ms", r.leadInMs,
+                  "And lead-in frames until this many milliseconds of them are drawn (default "
+                  "100; 0: the --lead-in count alone)")
+      ->check(CLI::Range(0, 10000));
   cmd->add_option("--max-triangles", r.maxTriangles, "Cap every triangle budget (small runs)")
       ->check(CLI::Range(scene::kMinPhantomTriangles, scene::kMaxPhantomTriangles));
   cmd->add_option("--shard", st->shard, "Run slice i of n of the sweep (i/n, 0 <= i < n)")

@@ -61,6 +61,11 @@ struct Options {
   // frame is then one of continuous rendering, its backend's threads awake (0: every
   // timed frame starts after the pause, its threads asleep).
   int leadIn = 1;
+  // And lead-in frames go on until this many milliseconds of them have been drawn (with leadIn
+  // > 0; 0: the frame count alone). One frame of 3 ms did not bring every backend to its steady
+  // speed here: llvmpipe drew the paper's scene in 24 ms after one lead-in frame and in 19 ms
+  // after five or more (docs/benchmarks.md, "How it measures").
+  int leadInMs = 100;
   uint64_t maxTriangles = 0; // > 0: caps every budget (tiny runs in tests)
   int shardIndex = 0, shardCount = 1;
   bool progress = true; // a progress bar on standard error when it is a terminal
