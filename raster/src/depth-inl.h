@@ -52,27 +52,10 @@ HWY_INLINE hn::Mask<D> depthPasses(D d, DepthFunc f, V z, V stored) {
   return hn::FirstN(d, hn::Lanes(d));
 }
 
-// depthPasses for one pixel.
+// depthPasses for one pixel: the same comparison, in a one-lane vector.
 inline bool depthPassesOne(DepthFunc f, float z, float stored) {
-  switch (f) {
-  case DepthFunc::Never:
-    return false;
-  case DepthFunc::Less:
-    return z < stored;
-  case DepthFunc::Equal:
-    return z == stored;
-  case DepthFunc::LessEqual:
-    return z <= stored;
-  case DepthFunc::Greater:
-    return z > stored;
-  case DepthFunc::NotEqual:
-    return !(z == stored);
-  case DepthFunc::GreaterEqual:
-    return z >= stored;
-  case DepthFunc::Always:
-    break;
-  }
-  return true;
+  const hn::CappedTag<float, 1> d1;
+  return hn::AllTrue(d1, depthPasses(d1, f, hn::Set(d1, z), hn::Set(d1, stored)));
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

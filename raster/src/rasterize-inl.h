@@ -42,9 +42,10 @@ inline bool isSmall(const TriangleSetup& t) {
 // A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile are at most N wide
 // (and the triangle under 16 pixels a side): lane groups of a window 4, 8 or 16 pixels wide
 // and N / 4, N / 8 or N / 16 rows high, laid over the box row group by row group: no block
-// classification, one coverage test per group, the depth values gathered across blocks,
-// and the passing fragments written one by one. The same integers and the same floating-point
-// operations as the block path, lane for lane, so the result is the same bit for bit.
+// classification, one coverage test per group, the covered pixels' stored depths compared one
+// by one across blocks, and the passing fragments written one by one. The same integers and the
+// same floating-point operations as the block path, lane for lane, so the result is the same bit
+// for bit.
 template <bool kCommon, class D>
 HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInputs& in, int x0,
                                    int x1, int y0, int y1, Framebuffer& fb) {
@@ -242,6 +243,7 @@ template <bool kCommon>
 HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const uint32_t> bin,
                                   const DrawCall& draw, ShadeInputs& in, const TileRect& rect,
                                   Framebuffer& fb) {
+  const Modes<kCommon> m{draw.state, in};
   const uint32_t* indices = draw.indices.data();
   const glm::vec3* normals = draw.normals.data();
   uint64_t written = 0;
@@ -253,7 +255,7 @@ HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const u
     }
     if (j + kIndicesAhead < bin.size())
       hwy::Prefetch(&indices[3 * size_t(setups[bin[j + kIndicesAhead]].triangle)]);
-    if (in.hasNormals && j + kNormalsAhead < bin.size()) {
+    if (m.hasNormals() && j + kNormalsAhead < bin.size()) {
       const uint32_t* ahead = &indices[3 * size_t(setups[bin[j + kNormalsAhead]].triangle)];
       for (int k = 0; k < 3; ++k)
         hwy::Prefetch(&normals[ahead[k]]);
