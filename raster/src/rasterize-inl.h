@@ -238,6 +238,7 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
 // prefetched before). A frame of a million triangles draws 5 % faster for the last two (the
 // headline's vertices stay in cache; docs/benchmarks.md).
 inline constexpr size_t kRecordsAhead = 8, kIndicesAhead = 4, kNormalsAhead = 2;
+inline constexpr size_t kCacheLine = 64;
 
 template <bool kCommon>
 HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const uint32_t> bin,
@@ -249,8 +250,12 @@ HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const u
   uint64_t written = 0;
   for (size_t j = 0; j < bin.size(); ++j) {
     if (j + kRecordsAhead < bin.size()) {
+      // Every line the record touches: a record of 112 bytes spans three 64-byte lines when it
+      // starts past the first 16 bytes of one (a million triangles draw 4-5 % faster for the
+      // middle line; docs/benchmarks.md).
       const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kRecordsAhead]]);
-      hwy::Prefetch(ahead);
+      for (size_t b = 0; b < sizeof(TriangleSetup); b += kCacheLine)
+        hwy::Prefetch(ahead + b);
       hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
     }
     if (j + kIndicesAhead < bin.size())
