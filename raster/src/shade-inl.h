@@ -177,14 +177,17 @@ HWY_INLINE Rgba<D> sampleTexture(D d, const TriangleSetup& t, const ShadeInputs&
   return c;
 }
 
-// RGBA in 0..255 to packed RGBA8, rounding to nearest.
+// RGBA in 0..255 to packed RGBA8, rounding to nearest: floor(x + 0.5) of the clamped value. That
+// integer f (0..256) is turned into bits by adding 2^23, which is exact and leaves f in the low
+// mantissa bits, instead of by ConvertTo, whose fix-up for values beyond int32 costs four
+// operations per channel on AVX-512 for values that never get there.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> packColor(D d, const Rgba<D>& c) {
-  const hn::RebindToSigned<D> di;
   const hn::RebindToUnsigned<D> du;
   auto channel = [&](V x) {
-    const V clamped = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 255.0f));
-    return hn::BitCast(du, hn::ConvertTo(di, hn::Floor(hn::Add(clamped, hn::Set(d, 0.5f)))));
+    const V clamped = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 255.0f)); // never NaN
+    const V f = hn::Floor(hn::Add(clamped, hn::Set(d, 0.5f)));
+    return hn::And(hn::BitCast(du, hn::Add(f, hn::Set(d, 8388608.0f))), hn::Set(du, 0x1FFu));
   };
   return hn::Or(hn::Or(channel(c.r), hn::ShiftLeft<8>(channel(c.g))),
                 hn::Or(hn::ShiftLeft<16>(channel(c.b)), hn::ShiftLeft<24>(channel(c.a))));
