@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 
 #include <hwy/highway.h>
 
@@ -45,6 +46,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   using VD = hn::Vec<decltype(dd)>;
   using VI = hn::Vec<decltype(di)>;
   using VU = hn::Vec<decltype(du)>;
+  using VL = hn::Vec<decltype(dl)>;
   using MD = hn::Mask<decltype(dd)>;
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(double);
   const size_t N = hn::Lanes(dd);
@@ -63,11 +65,21 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
     out.resize(last - first);
 
   // Lane results, read back one kept lane at a time (written for every group with a kept lane
-  // before it is read; zeroed once so that no compiler need prove it).
+  // before it is read; zeroed once so that no compiler need prove it). The records themselves are
+  // laid out by interleaving stores, already in their place in memory: 16 bytes c of lane l's
+  // record are chunks[c][16 l ...], so that each kept lane's record is streamed out with seven
+  // 16-byte loads and no field copied on its own. The edges and the box are also kept by field,
+  // for binning.
+  static_assert(sizeof(TriangleSetup) == kRecordChunks * 16 && offsetof(TriangleSetup, B) == 12 &&
+                    offsetof(TriangleSetup, K) == 24 && offsetof(TriangleSetup, minX) == 48 &&
+                    offsetof(TriangleSetup, depth) == 56 && offsetof(TriangleSetup, invW) == 68 &&
+                    offsetof(TriangleSetup, baryOverW) == 80 &&
+                    offsetof(TriangleSetup, triangle) == 104,
+                "the record's chunks below");
+  alignas(64) unsigned char chunks[kRecordChunks][16 * kMaxN] = {};
   HWY_ALIGN int32_t edgeA[3][kMaxN] = {}, edgeB[3][kMaxN] = {}, box[4][kMaxN] = {};
   HWY_ALIGN int64_t edgeK[3][kMaxN] = {};
-  HWY_ALIGN float plane[4][3][kMaxN] = {}; // depth, 1 / w, b1 / w, b2 / w: p[0], p[1], p[2]
-  HWY_ALIGN uint32_t tri[3 * kMaxN] = {};  // the last, partial group's indices, padded with 0
+  HWY_ALIGN uint32_t tri[3 * kMaxN] = {}; // the last, partial group's indices, padded with 0
 
   const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
   const VD toPixels = hn::Set(dd, 1.0 / kSubPixels); // exact: a power of two
@@ -75,32 +87,43 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   const VU notFinite = hn::Set(du, kNotFinite);
   const int32_t* xyBase = &v.windowXY[0].x;
   const double* zwBase = &v.windowZW[0].x;
-  // Record s from lane l's results; appended (of submitted triangle t) and binned by emit.
+  // A record the clipper's triangles are set up in; appended (of submitted triangle t) and binned
+  // by emit.
   TriangleSetup s;
-  auto fromLane = [&](size_t l) {
-    for (int e = 0; e < 3; ++e) {
-      s.A[e] = edgeA[e][l];
-      s.B[e] = edgeB[e][l];
-      s.K[e] = edgeK[e][l];
-    }
-    s.minX = static_cast<int16_t>(box[0][l]);
-    s.minY = static_cast<int16_t>(box[1][l]);
-    s.maxX = static_cast<int16_t>(box[2][l]);
-    s.maxY = static_cast<int16_t>(box[3][l]);
-    for (int k = 0; k < 3; ++k) {
-      s.depth[k] = plane[0][k][l];
-      s.invW[k] = plane[1][k][l];
-      s.baryOverW[0][k] = plane[2][k][l];
-      s.baryOverW[1][k] = plane[3][k][l];
-    }
-  };
   uint32_t n = 0;
-  auto emit = [&](uint32_t t) {
+  auto grow = [&] {
     if (n == out.size())
       out.resize(out.size() + out.size() / 2 + 16);
+  };
+  auto emit = [&](uint32_t t) {
+    grow();
     s.triangle = t;
     binTriangle(s, n, grid, bins);
     storeStreaming(s, out[n]);
+    ++n;
+  };
+  // Lane l's record, from its chunks; binned from its box (and its edges, for a box over several
+  // tiles) as binTriangle bins it.
+  auto emitLane = [&](size_t l) {
+    grow();
+    const int tx0 = grid.tileOf(box[0][l]), tx1 = grid.tileOf(box[2][l]);
+    const int ty0 = grid.tileOf(box[1][l]), ty1 = grid.tileOf(box[3][l]);
+    if (tx0 == tx1 && ty0 == ty1) {
+      bins.add(static_cast<size_t>(ty0) * grid.tilesX + tx0, n);
+    } else {
+      TriangleSetup edges;
+      for (int e = 0; e < 3; ++e) {
+        edges.A[e] = edgeA[e][l];
+        edges.B[e] = edgeB[e][l];
+        edges.K[e] = edgeK[e][l];
+      }
+      edges.minX = static_cast<int16_t>(box[0][l]);
+      edges.minY = static_cast<int16_t>(box[1][l]);
+      edges.maxX = static_cast<int16_t>(box[2][l]);
+      edges.maxY = static_cast<int16_t>(box[3][l]);
+      binTriangleSpanning(edges, n, grid, tx0, tx1, ty0, ty1, bins);
+    }
+    storeStreamingChunks(&chunks[0][0], sizeof(chunks[0]), l, out[n]);
     ++n;
   };
 
@@ -171,10 +194,10 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       const MD empty = hn::Or(hn::Gt(minX, maxX), hn::Gt(minY, maxY));
       kept = insideBits & ~culledBits & ~maskBits(dd, empty);
       if (kept) {
-        hn::Store(hn::DemoteTo(di, minX), di, box[0]);
-        hn::Store(hn::DemoteTo(di, minY), di, box[1]);
-        hn::Store(hn::DemoteTo(di, maxX), di, box[2]);
-        hn::Store(hn::DemoteTo(di, maxY), di, box[3]);
+        const VI boxI[4] = {hn::DemoteTo(di, minX), hn::DemoteTo(di, minY), hn::DemoteTo(di, maxX),
+                            hn::DemoteTo(di, maxY)};
+        for (int k = 0; k < 4; ++k)
+          hn::Store(boxI[k], di, box[k]);
         // Window depth and 1 / w of each corner.
         auto zw = [&](VI vi, int k) {
           return hn::GatherIndex(dd, zwBase,
@@ -200,6 +223,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         // Edge e from corner e to corner e + 1: E = dx (y - Ya) - dy (x - Xa) >= 0 inside.
         const VD xs[3] = {x0, x1, x2}, ys[3] = {y0, y1, y2};
         VD ea[3], eb[3], ek[3];
+        VI edgeAI[3], edgeBI[3];
+        VL edgeKI[3];
         for (int e = 0; e < 3; ++e) {
           const VD xa = xs[e], ya = ys[e], xb = xs[(e + 1) % 3], yb = ys[(e + 1) % 3];
           const VD dx = hn::Sub(xb, xa), dy = hn::Sub(yb, ya);
@@ -211,9 +236,12 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           ea[e] = a;
           eb[e] = b;
           ek[e] = hn::Floor(hn::Mul(k, toPixels));
-          hn::Store(hn::DemoteTo(di, a), di, edgeA[e]);
-          hn::Store(hn::DemoteTo(di, b), di, edgeB[e]);
-          hn::Store(hn::ConvertTo(dl, ek[e]), dl, edgeK[e]);
+          edgeAI[e] = hn::DemoteTo(di, a);
+          edgeBI[e] = hn::DemoteTo(di, b);
+          edgeKI[e] = hn::ConvertTo(dl, ek[e]);
+          hn::Store(edgeAI[e], di, edgeA[e]);
+          hn::Store(edgeBI[e], di, edgeB[e]);
+          hn::Store(edgeKI[e], dl, edgeK[e]);
         }
         // A box of at most kFewCentres centres: each tested (F exact in a double lane, below
         // 2^50); a triangle covering none of them is dropped, as setup.cpp drops it.
@@ -241,19 +269,40 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
                  d2y = hn::Sub(hn::Mul(y2, toPixels), py0);
         const VD invDet = hn::Div(one, hn::Sub(hn::Mul(d1x, d2y), hn::Mul(d2x, d1y)));
         const VD rx = hn::Sub(minX, px0), ry = hn::Sub(minY, py0);
-        auto fit = [&](VD f0, VD f1, VD f2, float(*p)[kMaxN]) {
+        // A plane's p[0], p[1], p[2] in single precision, as the bits of 32-bit lanes.
+        VI p[4][3];
+        auto fit = [&](VD f0, VD f1, VD f2, VI* q) {
           const VD dv1 = hn::Sub(f1, f0), dv2 = hn::Sub(f2, f0);
           const VD a = hn::Mul(hn::Sub(hn::Mul(dv1, d2y), hn::Mul(dv2, d1y)), invDet);
           const VD b = hn::Mul(hn::Sub(hn::Mul(dv2, d1x), hn::Mul(dv1, d2x)), invDet);
-          hn::Store(hn::DemoteTo(df, a), df, p[0]);
-          hn::Store(hn::DemoteTo(df, b), df, p[1]);
-          hn::Store(hn::DemoteTo(df, hn::Add(hn::Add(f0, hn::Mul(a, rx)), hn::Mul(b, ry))), df,
-                    p[2]);
+          q[0] = hn::BitCast(di, hn::DemoteTo(df, a));
+          q[1] = hn::BitCast(di, hn::DemoteTo(df, b));
+          q[2] = hn::BitCast(
+              di, hn::DemoteTo(df, hn::Add(hn::Add(f0, hn::Mul(a, rx)), hn::Mul(b, ry))));
         };
-        fit(z0, z1, z2, plane[0]);
-        fit(w0, w1, w2, plane[1]);
-        fit(zw0, b11, b12, plane[2]);
-        fit(zw0, b21, b22, plane[3]);
+        fit(z0, z1, z2, p[0]);
+        fit(w0, w1, w2, p[1]);
+        fit(zw0, b11, b12, p[2]);
+        fit(zw0, b21, b22, p[3]);
+        // The records, chunk by chunk (the field offsets are asserted above): A, B[0]; B[1] and
+        // B[2], K[0]; K[1], K[2]; the box as two pairs of int16, depth[0..1]; depth[2], 1 / w;
+        // b1 / w; b2 / w, the triangle and four bytes of padding.
+        const VI lo16 = hn::Set(di, 0xFFFF);
+        auto pair16 = [&](VI a, VI b) { return hn::Or(hn::And(a, lo16), hn::ShiftLeft<16>(b)); };
+        const VL lo32 = hn::Set(dl, 0xFFFFFFFFll);
+        const VL bPair = hn::Or(hn::And(hn::PromoteTo(dl, edgeBI[1]), lo32),
+                                hn::ShiftLeft<32>(hn::PromoteTo(dl, edgeBI[2])));
+        const VI triangles = hn::BitCast(di, hn::Add(hn::Iota(du, 0), hn::Set(du, g)));
+        auto chunk32 = [&](int c) { return reinterpret_cast<int32_t*>(chunks[c]); };
+        auto chunk64 = [&](int c) { return reinterpret_cast<int64_t*>(chunks[c]); };
+        hn::StoreInterleaved4(edgeAI[0], edgeAI[1], edgeAI[2], edgeBI[0], di, chunk32(0));
+        hn::StoreInterleaved2(bPair, edgeKI[0], dl, chunk64(1));
+        hn::StoreInterleaved2(edgeKI[1], edgeKI[2], dl, chunk64(2));
+        hn::StoreInterleaved4(pair16(boxI[0], boxI[1]), pair16(boxI[2], boxI[3]), p[0][0], p[0][1],
+                              di, chunk32(3));
+        hn::StoreInterleaved4(p[0][2], p[1][0], p[1][1], p[1][2], di, chunk32(4));
+        hn::StoreInterleaved4(p[2][0], p[2][1], p[2][2], p[3][0], di, chunk32(5));
+        hn::StoreInterleaved4(p[3][1], p[3][2], triangles, hn::Zero(di), di, chunk32(6));
       }
     }
     // The kept lanes and the clipper's fans, in submission order.
@@ -268,8 +317,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           if (setupClipped(clipped.clipped[clipped.refs[r].clipped], cull, vp, s, counts.setup))
             emit(t);
       } else {
-        fromLane(l);
-        emit(t);
+        emitLane(l);
       }
     }
   }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -239,6 +240,22 @@ inline void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
     _mm_stream_si128(to + k, _mm_loadu_si128(from + k));
 #else
   dst = s;
+#endif
+}
+// Stores the record whose 16-byte chunk c is at chunks + c * chunkStride + 16 l (kRecordChunks of
+// them; each chunk 16-byte aligned) as storeStreaming does.
+inline constexpr size_t kRecordChunks = sizeof(TriangleSetup) / 16;
+inline void storeStreamingChunks(const unsigned char* chunks, size_t chunkStride, size_t l,
+                                 TriangleSetup& dst) {
+#if defined(__SSE2__)
+  __m128i* to = reinterpret_cast<__m128i*>(&dst);
+  for (size_t c = 0; c < kRecordChunks; ++c)
+    _mm_stream_si128(to + c, _mm_load_si128(reinterpret_cast<const __m128i*>(
+                                 chunks + c * chunkStride + 16 * l)));
+#else
+  unsigned char* to = reinterpret_cast<unsigned char*>(&dst);
+  for (size_t c = 0; c < kRecordChunks; ++c)
+    std::memcpy(to + 16 * c, chunks + c * chunkStride + 16 * l, 16);
 #endif
 }
 inline void streamingDone() {
