@@ -208,6 +208,19 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.a = hn::Set(d, s.color.a * 255.0f);
     return packColor(d, c);
   }
+  if (m.shading() == Shading::Lambert && !m.hasColors() && m.hasNormals()) {
+    // The normal's direction only: interpolated by b_i / w, whose common factor w cancels.
+    Bary<D> q;
+    q.b1 = evalPlane(d, t.baryOverW[0], x, y);
+    q.b2 = evalPlane(d, t.baryOverW[1], x, y);
+    q.b0 = hn::Sub(hn::Sub(evalPlane(d, t.invW, x, y), q.b1), q.b2);
+    const V f = lambertFactor(d, in, q);
+    c.r = hn::Mul(hn::Set(d, s.color.r * 255.0f), f);
+    c.g = hn::Mul(hn::Set(d, s.color.g * 255.0f), f);
+    c.b = hn::Mul(hn::Set(d, s.color.b * 255.0f), f);
+    c.a = hn::Set(d, s.color.a * 255.0f);
+    return packColor(d, c);
+  }
   const Bary<D> b = interpolateBary(d, t, x, y);
   if (m.shading() == Shading::Textured) {
     c = sampleTexture(d, t, in, b, x, y);
