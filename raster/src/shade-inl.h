@@ -178,7 +178,7 @@ HWY_INLINE Rgba<D> sampleTexture(D d, const TriangleSetup& t, const ShadeInputs&
 }
 
 // RGBA in 0..255 to packed RGBA8, rounding to nearest: floor(x + 0.5) of the clamped value. That
-// integer f (0..256) is turned into bits by adding 2^23, which is exact and leaves f in the low
+// integer f (0..255) is turned into bits by adding 2^23, which is exact and leaves f in the low
 // mantissa bits, instead of by ConvertTo, whose fix-up for values beyond int32 costs four
 // operations per channel on AVX-512 for values that never get there.
 template <class D, class V = hn::Vec<D>>
