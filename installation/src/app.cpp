@@ -241,7 +241,10 @@ AppResult runApp(const AppOptions& o) {
   // Each eye's image is w x h; the projector window's picture W x H (stereo: composed).
   const bool stereo = o.stereo != Stereo::None, twoWindows = o.stereo == Stereo::TwoWindows;
   const int w = live.frame().width, h = live.frame().height;
-  const auto [W, H] = stereoSize(o.stereo, w, h);
+  // Named ints, not a structured binding: the lambdas below use them, which clang before 16
+  // rejects for bindings.
+  const std::array<int, 2> size = stereoSize(o.stereo, w, h);
+  const int W = size[0], H = size[1];
   const uint32_t projectorFlags = o.fullscreen ? uint32_t(SDL_WINDOW_FULLSCREEN_DESKTOP) : 0u;
   auto projectorWindow = [&](const char* title, int display) {
     SDL_Window* win = SDL_CreateWindow(title, int(SDL_WINDOWPOS_CENTERED_DISPLAY(display)),

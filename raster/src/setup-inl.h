@@ -252,12 +252,12 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           const VD kc = hn::Set(dd, c);
           const VD j = hn::Floor(hn::Div(kc, w)), i = hn::Sub(kc, hn::Mul(j, w));
           const VD px = hn::Add(minX, i), py = hn::Add(minY, j);
-          auto inside = hn::Lt(kc, centres);
+          auto centreIn = hn::Lt(kc, centres);
           for (int e = 0; e < 3; ++e)
-            inside = hn::And(
-                inside,
+            centreIn = hn::And(
+                centreIn,
                 hn::Ge(hn::Add(hn::Add(hn::Mul(ea[e], px), hn::Mul(eb[e], py)), ek[e]), zero));
-          covers = hn::Or(covers, inside);
+          covers = hn::Or(covers, centreIn);
         }
         const MD few = hn::Le(centres, hn::Set(dd, kFewCentres));
         kept &= ~maskBits(dd, hn::AndNot(covers, few));

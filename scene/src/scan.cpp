@@ -288,7 +288,7 @@ std::vector<Structure> spine() {
     const double cervical = n < 7 ? 1.0 : 0.0, lumbar = n >= 19 ? 1.0 : 0.0;
     const double zc = 0.062 * cervical + 0.046 * (1 - cervical);
     const double w = 0.80 + 0.025 * n; // bodies grow towards the pelvis
-    const double reach = cervical ? 0.55 : 1.0;
+    const double reach = cervical > 0 ? 0.55 : 1.0;
     Structure s{label};
     s.k = 0.004;
     s.add = {ell({0, y, zc}, {0.011 * w, 0.0062, 0.0095 * w}),
