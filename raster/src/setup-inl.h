@@ -106,23 +106,20 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   // tiles) as binTriangle bins it.
   auto emitLane = [&](size_t l) {
     grow();
-    const int tx0 = grid.tileOf(box[0][l]), tx1 = grid.tileOf(box[2][l]);
-    const int ty0 = grid.tileOf(box[1][l]), ty1 = grid.tileOf(box[3][l]);
-    if (tx0 == tx1 && ty0 == ty1) {
-      bins.add(static_cast<size_t>(ty0) * grid.tilesX + tx0, n);
-    } else {
-      TriangleSetup edges;
-      for (int e = 0; e < 3; ++e) {
-        edges.A[e] = edgeA[e][l];
-        edges.B[e] = edgeB[e][l];
-        edges.K[e] = edgeK[e][l];
-      }
-      edges.minX = static_cast<int16_t>(box[0][l]);
-      edges.minY = static_cast<int16_t>(box[1][l]);
-      edges.maxX = static_cast<int16_t>(box[2][l]);
-      edges.maxY = static_cast<int16_t>(box[3][l]);
-      binTriangleSpanning(edges, n, grid, tx0, tx1, ty0, ty1, bins);
-    }
+    binBox(box[0][l], box[1][l], box[2][l], box[3][l], n, grid, bins,
+           [&](int tx0, int tx1, int ty0, int ty1) {
+             TriangleSetup edges;
+             for (int e = 0; e < 3; ++e) {
+               edges.A[e] = edgeA[e][l];
+               edges.B[e] = edgeB[e][l];
+               edges.K[e] = edgeK[e][l];
+             }
+             edges.minX = static_cast<int16_t>(box[0][l]);
+             edges.minY = static_cast<int16_t>(box[1][l]);
+             edges.maxX = static_cast<int16_t>(box[2][l]);
+             edges.maxY = static_cast<int16_t>(box[3][l]);
+             binTriangleSpanning(edges, n, grid, tx0, tx1, ty0, ty1, bins);
+           });
     storeStreamingChunks(&chunks[0][0], sizeof(chunks[0]), l, out[n]);
     ++n;
   };

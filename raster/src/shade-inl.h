@@ -36,6 +36,16 @@ HWY_INLINE Bary<D> interpolateBary(D d, const TriangleSetup& t, V x, V y) {
   return b;
 }
 
+// b_k / w: the barycentrics times the pixel's 1 / w, for what needs only a direction.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE Bary<D> weightsOverW(D d, const TriangleSetup& t, V x, V y) {
+  Bary<D> b;
+  b.b1 = evalPlane(d, t.baryOverW[0], x, y);
+  b.b2 = evalPlane(d, t.baryOverW[1], x, y);
+  b.b0 = hn::Sub(hn::Sub(evalPlane(d, t.invW, x, y), b.b1), b.b2);
+  return b;
+}
+
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V mix3(D d, const Bary<D>& b, float a0, float a1, float a2) {
   return hn::Add(hn::Add(hn::Mul(b.b0, hn::Set(d, a0)), hn::Mul(b.b1, hn::Set(d, a1))),
@@ -208,20 +218,10 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> shadePixels(D d, const TriangleSetup
     c.a = hn::Set(d, s.color.a * 255.0f);
     return packColor(d, c);
   }
-  if (m.shading() == Shading::Lambert && !m.hasColors() && m.hasNormals()) {
-    // The normal's direction only: interpolated by b_i / w, whose common factor w cancels.
-    Bary<D> q;
-    q.b1 = evalPlane(d, t.baryOverW[0], x, y);
-    q.b2 = evalPlane(d, t.baryOverW[1], x, y);
-    q.b0 = hn::Sub(hn::Sub(evalPlane(d, t.invW, x, y), q.b1), q.b2);
-    const V f = lambertFactor(d, in, q);
-    c.r = hn::Mul(hn::Set(d, s.color.r * 255.0f), f);
-    c.g = hn::Mul(hn::Set(d, s.color.g * 255.0f), f);
-    c.b = hn::Mul(hn::Set(d, s.color.b * 255.0f), f);
-    c.a = hn::Set(d, s.color.a * 255.0f);
-    return packColor(d, c);
-  }
-  const Bary<D> b = interpolateBary(d, t, x, y);
+  // Lambert with the draw's colour reads the weights only for the normal, whose direction alone
+  // counts: b_k / w serve, their common factor w cancelling (no division by 1 / w).
+  const bool directionOnly = m.shading() == Shading::Lambert && !m.hasColors() && m.hasNormals();
+  const Bary<D> b = directionOnly ? weightsOverW(d, t, x, y) : interpolateBary(d, t, x, y);
   if (m.shading() == Shading::Textured) {
     c = sampleTexture(d, t, in, b, x, y);
     c.r = hn::Mul(c.r, hn::Set(d, s.color.r));

@@ -182,15 +182,26 @@ struct ChunkBins {
 void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid& grid, int tx0,
                          int tx1, int ty0, int ty1, ChunkBins& bins);
 
-// Bins index to every tile the triangle may cover.
-inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
-                        ChunkBins& bins) {
-  const int tx0 = grid.tileOf(t.minX), tx1 = grid.tileOf(t.maxX);
-  const int ty0 = grid.tileOf(t.minY), ty1 = grid.tileOf(t.maxY);
+// Bins index by its box: to its one tile, or by spanning(tx0, tx1, ty0, ty1) (which calls
+// binTriangleSpanning) when the box reaches over several.
+template <class Spanning>
+inline void binBox(int minX, int minY, int maxX, int maxY, uint32_t index, const TileGrid& grid,
+                   ChunkBins& bins, Spanning&& spanning) {
+  const int tx0 = grid.tileOf(minX), tx1 = grid.tileOf(maxX);
+  const int ty0 = grid.tileOf(minY), ty1 = grid.tileOf(maxY);
   if (tx0 == tx1 && ty0 == ty1)
     bins.add(static_cast<size_t>(ty0) * grid.tilesX + tx0, index);
   else
-    binTriangleSpanning(t, index, grid, tx0, tx1, ty0, ty1, bins);
+    spanning(tx0, tx1, ty0, ty1);
+}
+
+// Bins index to every tile the triangle may cover.
+inline void binTriangle(const TriangleSetup& t, uint32_t index, const TileGrid& grid,
+                        ChunkBins& bins) {
+  binBox(t.minX, t.minY, t.maxX, t.maxY, index, grid, bins,
+         [&](int tx0, int tx1, int ty0, int ty1) {
+           binTriangleSpanning(t, index, grid, tx0, tx1, ty0, ty1, bins);
+         });
 }
 
 // Sets up the clipper's triangles and bins each as it is set up; culled ones are left
@@ -227,27 +238,19 @@ struct ClipSetupCounts {
 bool setupClipped(const ClippedTriangle& c, bool cullBackFaces, const Viewport& vp,
                   TriangleSetup& s, SetupCounts& counts);
 
-// Stores a set-up record without reading its cache lines first (SSE2 non-temporal
+// Set-up records are stored without reading their cache lines first (SSE2 non-temporal
 // stores where the compiler targets it, a plain copy elsewhere); streamingDone() after
 // the last. Not Highway's Stream: that is an op of a SIMD target, and the records are
 // written the same way by every target's setup.
-inline void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
-#if defined(__SSE2__)
-  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
-  const __m128i* from = reinterpret_cast<const __m128i*>(&s);
-  __m128i* to = reinterpret_cast<__m128i*>(&dst);
-  for (size_t k = 0; k < sizeof(TriangleSetup) / 16; ++k)
-    _mm_stream_si128(to + k, _mm_loadu_si128(from + k));
-#else
-  dst = s;
-#endif
-}
-// Stores the record whose 16-byte chunk c is at chunks + c * chunkStride + 16 l (kRecordChunks of
-// them; each chunk 16-byte aligned) as storeStreaming does.
+//
+// storeStreamingChunks stores the record whose 16-byte chunk c is at chunks + c * chunkStride +
+// 16 l (kRecordChunks of them, each 16-byte aligned): setup's lanes lay their records out so,
+// chunk by chunk (setup-inl.h). storeStreaming stores a record as it is.
 inline constexpr size_t kRecordChunks = sizeof(TriangleSetup) / 16;
 inline void storeStreamingChunks(const unsigned char* chunks, size_t chunkStride, size_t l,
                                  TriangleSetup& dst) {
 #if defined(__SSE2__)
+  static_assert(sizeof(TriangleSetup) % 16 == 0 && alignof(TriangleSetup) >= 16);
   __m128i* to = reinterpret_cast<__m128i*>(&dst);
   for (size_t c = 0; c < kRecordChunks; ++c)
     _mm_stream_si128(to + c, _mm_load_si128(reinterpret_cast<const __m128i*>(
@@ -257,6 +260,9 @@ inline void storeStreamingChunks(const unsigned char* chunks, size_t chunkStride
   for (size_t c = 0; c < kRecordChunks; ++c)
     std::memcpy(to + 16 * c, chunks + c * chunkStride + 16 * l, 16);
 #endif
+}
+inline void storeStreaming(const TriangleSetup& s, TriangleSetup& dst) {
+  storeStreamingChunks(reinterpret_cast<const unsigned char*>(&s), 16, 0, dst);
 }
 inline void streamingDone() {
   hwy::FlushStream(); // the records are visible to the other threads once the task ends
