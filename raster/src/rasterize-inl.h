@@ -27,18 +27,6 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Every edge of the triangle shorter than this on both axes (sub-pixels: 16 pixels), so
-// that the edge functions over its bounding box stay far inside 32 bits.
-inline constexpr int32_t kSmallEdge = 1 << 12;
-
-inline bool isSmall(const TriangleSetup& t) {
-  bool small = true;
-  for (int e = 0; e < 3; ++e)
-    small &=
-        t.A[e] > -kSmallEdge && t.A[e] < kSmallEdge && t.B[e] > -kSmallEdge && t.B[e] < kSmallEdge;
-  return small;
-}
-
 // A small triangle whose pixels [x0, x1) x [y0, y1) inside the tile are at most N wide
 // (and the triangle under 16 pixels a side): lane groups of a window 4, 8 or 16 pixels wide
 // and N / 4, N / 8 or N / 16 rows high, laid over the box row group by row group: no block
@@ -145,7 +133,7 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
   const int y0 = std::max(int(t.minY), rect.y0), y1 = std::min(t.maxY + 1, rect.y1);
   if (x0 >= x1 || y0 >= y1)
     return 0;
-  if (N >= 4 && x1 - x0 <= N && isSmall(t))
+  if (N >= 4 && x1 - x0 <= N && t.smallEdges)
     return rasterizeSmall<kCommon>(d, t, in, x0, x1, y0, y1, fb);
   const Modes<kCommon> m{*in.state, in};
   const bool writeDepth = m.writeDepth();

@@ -74,7 +74,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
                     offsetof(TriangleSetup, K) == 24 && offsetof(TriangleSetup, minX) == 48 &&
                     offsetof(TriangleSetup, depth) == 56 && offsetof(TriangleSetup, invW) == 68 &&
                     offsetof(TriangleSetup, baryOverW) == 80 &&
-                    offsetof(TriangleSetup, triangle) == 104,
+                    offsetof(TriangleSetup, triangle) == 104 &&
+                    offsetof(TriangleSetup, smallEdges) == 108,
                 "the record's chunks below");
   alignas(64) unsigned char chunks[kRecordChunks][16 * kMaxN] = {};
   HWY_ALIGN int32_t edgeA[3][kMaxN] = {}, edgeB[3][kMaxN] = {}, box[4][kMaxN] = {};
@@ -222,6 +223,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         VD ea[3], eb[3], ek[3];
         VI edgeAI[3], edgeBI[3];
         VL edgeKI[3];
+        const VD smallEdge = hn::Set(dd, kSmallEdge);
+        MD shortEdges = hn::Eq(zero, zero);
         for (int e = 0; e < 3; ++e) {
           const VD xa = xs[e], ya = ys[e], xb = xs[(e + 1) % 3], yb = ys[(e + 1) % 3];
           const VD dx = hn::Sub(xb, xa), dy = hn::Sub(yb, ya);
@@ -236,6 +239,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           edgeAI[e] = hn::DemoteTo(di, a);
           edgeBI[e] = hn::DemoteTo(di, b);
           edgeKI[e] = hn::ConvertTo(dl, ek[e]);
+          shortEdges = hn::And(
+              shortEdges, hn::And(hn::Lt(hn::Abs(a), smallEdge), hn::Lt(hn::Abs(b), smallEdge)));
           hn::Store(edgeAI[e], di, edgeA[e]);
           hn::Store(edgeBI[e], di, edgeB[e]);
           hn::Store(edgeKI[e], dl, edgeK[e]);
@@ -283,7 +288,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         fit(zw0, b21, b22, p[3]);
         // The records, chunk by chunk (the field offsets are asserted above): A, B[0]; B[1] and
         // B[2], K[0]; K[1], K[2]; the box as two pairs of int16, depth[0..1]; depth[2], 1 / w;
-        // b1 / w; b2 / w, the triangle and four bytes of padding.
+        // b1 / w; b2 / w, the triangle and whether its edges are small.
         const VI lo16 = hn::Set(di, 0xFFFF);
         auto pair16 = [&](VI a, VI b) { return hn::Or(hn::And(a, lo16), hn::ShiftLeft<16>(b)); };
         const VL lo32 = hn::Set(dl, 0xFFFFFFFFll);
@@ -299,7 +304,9 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
                               di, chunk32(3));
         hn::StoreInterleaved4(p[0][2], p[1][0], p[1][1], p[1][2], di, chunk32(4));
         hn::StoreInterleaved4(p[2][0], p[2][1], p[2][2], p[3][0], di, chunk32(5));
-        hn::StoreInterleaved4(p[3][1], p[3][2], triangles, hn::Zero(di), di, chunk32(6));
+        hn::StoreInterleaved4(p[3][1], p[3][2], triangles,
+                              hn::DemoteTo(di, hn::IfThenElseZero(shortEdges, one)), di,
+                              chunk32(6));
       }
     }
     // The kept lanes and the clipper's fans, in submission order.

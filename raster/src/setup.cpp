@@ -82,6 +82,10 @@ bool setupOne(const glm::i32vec2 xy[3], DepthAndW zw, const glm::vec3 bary[3], b
     s.B[e] = static_cast<int32_t>(B);
     s.K[e] = floorDivSub(c);
   }
+  s.smallEdges = 1;
+  for (int e = 0; e < 3; ++e)
+    if (std::abs(s.A[e]) >= kSmallEdge || std::abs(s.B[e]) >= kSmallEdge)
+      s.smallEdges = 0;
   // A box of at most kFewCentres pixel centres (a triangle of a pixel or two) may hold none of
   // them inside the triangle (a sliver between centres): dropped here, as an empty box is.
   const int boxW = s.maxX - s.minX + 1, boxH = s.maxY - s.minY + 1;

@@ -133,7 +133,12 @@ struct alignas(16) TriangleSetup {
   float invW[3];                  // 1 / w
   float baryOverW[2][3];          // b1 / w, b2 / w (source barycentrics)
   uint32_t triangle;              // in the draw of its chunk
+  uint32_t smallEdges;            // 1: every edge shorter than kSmallEdge on both axes, else 0
 };
+
+// Sub-pixels (16 pixels): a triangle whose every edge is shorter than this on both axes has edge
+// functions far inside 32 bits over its bounding box, which the rasteriser's small path needs.
+inline constexpr int32_t kSmallEdge = 1 << 12;
 
 // A triangle whose box holds at most this many pixel centres is tested against each at setup,
 // and dropped if it covers none: a fifth of the paper's scene's triangles would otherwise be

@@ -188,7 +188,7 @@ namespace {
 
 bool sameRecord(const TriangleSetup& a, const TriangleSetup& b) {
   bool same = a.minX == b.minX && a.minY == b.minY && a.maxX == b.maxX && a.maxY == b.maxY &&
-              a.triangle == b.triangle;
+              a.triangle == b.triangle && a.smallEdges == b.smallEdges;
   for (int k = 0; k < 3; ++k) {
     same &= a.A[k] == b.A[k] && a.B[k] == b.B[k] && a.K[k] == b.K[k];
     same &= std::bit_cast<uint32_t>(a.depth[k]) == std::bit_cast<uint32_t>(b.depth[k]);
