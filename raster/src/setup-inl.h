@@ -1,6 +1,6 @@
 // clip and setup fused, in lanes: one submitted triangle per double lane. Compiled once per
 // SIMD target (see kernels.cpp). N triangles at a time: their indices checked and their
-// outcodes gathered (trivial accept and reject, as clip.cpp), then facing, culling and the
+// outcodes read (trivial accept and reject, as clip.cpp), then facing, culling and the
 // bounding box from the snapped positions alone, then, only when a lane survives, the edge
 // functions and the four plane fits. Every integer of setup.cpp's setupOne (edge coefficients,
 // the area, the top-left bias) is below 2^53 in magnitude, so it is exact in a double lane, and
@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstddef>
+#include <cstring>
 
 #include <hwy/highway.h>
 
@@ -86,7 +87,6 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   const VD toPixels = hn::Set(dd, 1.0 / kSubPixels); // exact: a power of two
   const VD half = hn::Set(dd, kSubPixels / 2);
   const VU notFinite = hn::Set(du, kNotFinite);
-  const int32_t* xyBase = &v.windowXY[0].x;
   const double* zwBase = &v.windowZW[0].x;
   // A record the clipper's triangles are set up in; appended (of submitted triangle t) and binned
   // by emit.
@@ -142,9 +142,14 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           indexOutOfRange(clipped, m, nVertices);
       }
     const VI v0 = hn::BitCast(di, i0), v1 = hn::BitCast(di, i1), v2 = hn::BitCast(di, i2);
-    const VU c0 = hn::GatherIndex(du, v.outcodes.data(), v0);
-    const VU c1 = hn::GatherIndex(du, v.outcodes.data(), v1);
-    const VU c2 = hn::GatherIndex(du, v.outcodes.data(), v2);
+    // The corners' outcodes, and below their positions, read lane by lane into arrays and loaded
+    // as vectors: on this machine's CPU (AMD Zen 5) a gather takes longer than its lanes' loads
+    // and stores (the fifth sitting, docs/benchmarks.md). The depth and 1 / w are gathered.
+    HWY_ALIGN uint32_t codes[3][kMaxN];
+    for (size_t l = 0; l < N; ++l)
+      for (int k = 0; k < 3; ++k)
+        codes[k][l] = v.outcodes[idxs[3 * l + k]];
+    const VU c0 = hn::Load(du, codes[0]), c1 = hn::Load(du, codes[1]), c2 = hn::Load(du, codes[2]);
     const VU any = hn::Or(hn::Or(c0, c1), c2);
     const auto rejected = hn::Or(hn::Ne(hn::And(hn::And(c0, c1), c2), hn::Zero(du)),
                                  hn::Ne(hn::And(any, notFinite), hn::Zero(du)));
@@ -159,15 +164,18 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
     uint64_t kept = 0;
     if (insideBits) {
       // The snapped positions (valid for vertices inside every plane; finite for all).
-      const VI oneI = hn::Set(di, 1);
-      auto xOf = [&](VI vi) {
-        return hn::PromoteTo(dd, hn::GatherIndex(di, xyBase, hn::ShiftLeft<1>(vi)));
-      };
-      auto yOf = [&](VI vi) {
-        return hn::PromoteTo(dd, hn::GatherIndex(di, xyBase, hn::Add(hn::ShiftLeft<1>(vi), oneI)));
-      };
-      const VD x0 = xOf(v0), y0 = yOf(v0);
-      VD x1 = xOf(v1), y1 = yOf(v1), x2 = xOf(v2), y2 = yOf(v2);
+      // Each corner's x and y (8 bytes, as the vertex stage wrote them), split by one interleaved
+      // load.
+      HWY_ALIGN int32_t corner[3][2 * kMaxN];
+      for (size_t l = 0; l < N; ++l)
+        for (int k = 0; k < 3; ++k)
+          std::memcpy(&corner[k][2 * l], &v.windowXY[idxs[3 * l + k]], 8);
+      VI X[3], Y[3];
+      for (int k = 0; k < 3; ++k)
+        hn::LoadInterleaved2(di, corner[k], X[k], Y[k]);
+      const VD x0 = hn::PromoteTo(dd, X[0]), y0 = hn::PromoteTo(dd, Y[0]);
+      VD x1 = hn::PromoteTo(dd, X[1]), y1 = hn::PromoteTo(dd, Y[1]);
+      VD x2 = hn::PromoteTo(dd, X[2]), y2 = hn::PromoteTo(dd, Y[2]);
       const VD area2 = hn::Sub(hn::Mul(hn::Sub(x1, x0), hn::Sub(y2, y0)),
                                hn::Mul(hn::Sub(x2, x0), hn::Sub(y1, y0)));
       const MD back = hn::Lt(area2, zero); // clockwise: rasterised counter-clockwise
