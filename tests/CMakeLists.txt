@@ -84,6 +84,12 @@ if(NOT RTB_SANITIZE)
                    ${PROJECT_SOURCE_DIR})
 endif()
 
+# What a gather costs against lane-by-lane reads (bench/gather_bench.cpp): its output and its
+# refusal of a bad count; the times themselves are the benchmark's, not a test's.
+add_test(NAME "bench: gather_bench times gathers against lane-by-lane reads and refuses a bad count"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/gather_bench_test.sh
+                 $<TARGET_FILE:gather_bench>)
+
 # The template window's own event path: the real X pointer under Xvfb (xdotool).
 add_test(NAME "installation: the X pointer strikes along a line and points into the gallery in the template window (xdotool under Xvfb)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installation/x11_pointer_test.sh $<TARGET_FILE:rtb>)

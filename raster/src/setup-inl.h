@@ -30,8 +30,8 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Vertex indices in lanes are 32-bit and address x and y of windowXY at 2 v + 1; a draw with
-// more vertices goes through the plain stages.
+// Vertex indices in lanes are 32-bit (signed: promoted, they address the depth and 1 / w of
+// windowZW at 2 v + 1); a draw with more vertices goes through the plain stages.
 inline constexpr size_t kMaxLaneVertices = size_t(1) << 30;
 
 inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVertices& v,
