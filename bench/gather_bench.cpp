@@ -7,7 +7,8 @@
 // On Highway's best target for the CPU: full vectors of 32-bit lanes, as many 32-bit lanes as a
 // vector holds 64-bit ones (as setup's outcodes and positions), and full vectors of 64-bit lanes
 // (as setup's depth and 1 / w), each lane read from a random place in a 64 KiB table (in the L1 or
-// L2 cache, as a frame's vertices are). Prints nanoseconds per vector, the median of 9
+// L2 cache, as a frame's vertices are); and full vectors of 32-bit lanes scattered to such places,
+// against the same lanes stored one by one. Prints nanoseconds per vector, the median of 9
 // repetitions of N vectors each (default 2,000,000).
 #include <algorithm>
 #include <chrono>
@@ -30,8 +31,8 @@ namespace gather_bench {
 struct Times {
   const char* target = "";
   size_t lanes32 = 0, lanesHalf = 0, lanes64 = 0;
-  double gather32 = 0, byLane32 = 0, gatherHalf = 0, byLaneHalf = 0, gather64 = 0,
-         byLane64 = 0; // ns per vector
+  double gather32 = 0, byLane32 = 0, gatherHalf = 0, byLaneHalf = 0, gather64 = 0, byLane64 = 0,
+         scatter32 = 0, storeByLane32 = 0; // ns per vector
 };
 inline constexpr size_t kTable = 16384; // entries of 4 bytes (or 8: 128 KiB for 64-bit lanes)
 inline constexpr size_t kIndices = 4096;
@@ -52,8 +53,8 @@ double nsPerVector(size_t vectors, F&& body) {
 
 // One repetition of each kind, `vectors` vectors each; the sums are returned so that no load is
 // dropped.
-Times measure(const uint32_t* table32, const uint64_t* table64, const uint32_t* indices,
-              size_t vectors, uint64_t& sink) {
+Times measure(uint32_t* table32, const uint64_t* table64, const uint32_t* indices, size_t vectors,
+              uint64_t& sink) {
   const hn::ScalableTag<uint32_t> du;
   const hn::RebindToSigned<decltype(du)> di;
   const hn::ScalableTag<uint64_t> dq;
@@ -110,7 +111,19 @@ Times measure(const uint32_t* table32, const uint64_t* table64, const uint32_t* 
       sum64 = hn::Add(sum64, hn::Load(dq, lanes64));
     }
   });
-  sink += hn::GetLane(sum32) + hn::GetLane(sumHalf) + hn::GetLane(sum64);
+  t.scatter32 = nsPerVector(vectors, [&] {
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap)
+      hn::ScatterIndex(hn::Set(du, static_cast<uint32_t>(v)), du, table32,
+                       hn::BitCast(di, hn::LoadU(du, indices + i)));
+  });
+  t.storeByLane32 = nsPerVector(vectors, [&] {
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap) {
+      hn::Store(hn::Set(du, static_cast<uint32_t>(v)), du, lanes32);
+      for (size_t l = 0; l < N; ++l)
+        table32[indices[i + l]] = lanes32[l];
+    }
+  });
+  sink += table32[indices[0]] + hn::GetLane(sum32) + hn::GetLane(sumHalf) + hn::GetLane(sum64);
   return t;
 }
 
@@ -172,6 +185,8 @@ int main(int argc, char** argv) {
               median(&Times::gatherHalf), median(&Times::byLaneHalf));
   std::printf("  %2zu lanes of 64 bits: gathered %6.2f, read lane by lane %6.2f\n", t.lanes64,
               median(&Times::gather64), median(&Times::byLane64));
+  std::printf("  %2zu lanes of 32 bits: scattered %6.2f, written lane by lane %6.2f\n", t.lanes32,
+              median(&Times::scatter32), median(&Times::storeByLane32));
   return 0;
 }
 #endif
