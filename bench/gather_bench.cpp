@@ -1,6 +1,6 @@
-// gather_bench: what a SIMD gather costs on this CPU, against reading the same lanes one by one
-// into an array and loading it as a vector (what setup does for its outcodes and corner
-// positions; docs/benchmarks.md, the fifth sitting).
+// gather_bench: what a SIMD gather and a scatter cost on this CPU, in a loop that does nothing
+// else, against reading (or writing) the same lanes one by one through an array (what setup does
+// for its outcodes and corner positions; docs/benchmarks.md, the fifth sitting).
 //
 //   build/release/bench/gather_bench [--reps N]
 //
@@ -51,79 +51,72 @@ double nsPerVector(size_t vectors, F&& body) {
          double(vectors);
 }
 
-// One repetition of each kind, `vectors` vectors each; the sums are returned so that no load is
-// dropped.
+// The lanes of d read from table at the indices, `vectors` vectors: gathered, then one by one into
+// an array that is loaded (ns per vector). The sum goes to sink, so that no load is dropped.
+template <class D, typename T = hn::TFromD<D>>
+void timeReads(D d, const T* table, const uint32_t* indices, size_t vectors, size_t wrap,
+               double& gathered, double& byLane, uint64_t& sink) {
+  const hn::Rebind<int32_t, D> dn; // 32-bit indices, promoted for 64-bit lanes as setup does
+  const hn::RebindToSigned<D> ds;
+  // A constant, as in setup's inlined loops, so that the loop over the lanes is unrolled (on x86,
+  // MaxLanes is the lane count).
+  constexpr size_t N = hn::MaxLanes(D());
+  HWY_ALIGN T lanes[N];
+  auto sum = hn::Zero(d), sum2 = hn::Zero(d);
+  gathered = nsPerVector(vectors, [&] {
+    auto acc = hn::Zero(d);
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = i + N < wrap ? i + N : 0) {
+      const auto index = hn::LoadU(dn, reinterpret_cast<const int32_t*>(indices + i));
+      if constexpr (sizeof(T) == 8)
+        acc = hn::Add(acc, hn::GatherIndex(d, table, hn::PromoteTo(ds, index)));
+      else
+        acc = hn::Add(acc, hn::GatherIndex(d, table, index));
+    }
+    sum = acc;
+  });
+  byLane = nsPerVector(vectors, [&] {
+    auto acc = hn::Zero(d);
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = i + N < wrap ? i + N : 0) {
+      for (size_t l = 0; l < N; ++l)
+        lanes[l] = table[indices[i + l]];
+      acc = hn::Add(acc, hn::Load(d, lanes));
+    }
+    sum2 = acc;
+  });
+  sink += static_cast<uint64_t>(hn::GetLane(sum)) + static_cast<uint64_t>(hn::GetLane(sum2));
+}
+
+// One repetition of each kind, `vectors` vectors each.
 Times measure(uint32_t* table32, const uint64_t* table64, const uint32_t* indices, size_t vectors,
               uint64_t& sink) {
   const hn::ScalableTag<uint32_t> du;
   const hn::RebindToSigned<decltype(du)> di;
   const hn::ScalableTag<uint64_t> dq;
-  const hn::RebindToSigned<decltype(dq)> dl;
-  const hn::Rebind<int32_t, decltype(dq)> dn;  // 32-bit indices, promoted as setup promotes them
   const hn::Rebind<uint32_t, decltype(dq)> dh; // 32-bit lanes as many as 64-bit ones, as setup's
-  const size_t N = hn::Lanes(du), M = hn::Lanes(dq);
+  constexpr size_t N = hn::MaxLanes(decltype(du)()), M = hn::MaxLanes(decltype(dq)());
   Times t;
   t.target = hwy::TargetName(HWY_TARGET);
   t.lanes32 = N;
   t.lanesHalf = M;
   t.lanes64 = M;
-  HWY_ALIGN uint32_t lanes32[HWY_MAX_BYTES / 4];
-  HWY_ALIGN uint64_t lanes64[HWY_MAX_BYTES / 8];
-  auto sum32 = hn::Zero(du);
-  auto sumHalf = hn::Zero(dh);
-  auto sum64 = hn::Zero(dq);
   const size_t wrap = kIndices - std::max(N, M);
-  t.gather32 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap)
-      sum32 =
-          hn::Add(sum32, hn::GatherIndex(du, table32, hn::BitCast(di, hn::LoadU(du, indices + i))));
-  });
-  t.byLane32 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap) {
-      for (size_t l = 0; l < N; ++l)
-        lanes32[l] = table32[indices[i + l]];
-      sum32 = hn::Add(sum32, hn::Load(du, lanes32));
-    }
-  });
-  t.gatherHalf = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + M) % wrap)
-      sumHalf = hn::Add(
-          sumHalf, hn::GatherIndex(dh, table32,
-                                   hn::LoadU(dn, reinterpret_cast<const int32_t*>(indices + i))));
-  });
-  t.byLaneHalf = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + M) % wrap) {
-      for (size_t l = 0; l < M; ++l)
-        lanes32[l] = table32[indices[i + l]];
-      sumHalf = hn::Add(sumHalf, hn::Load(dh, lanes32));
-    }
-  });
-  t.gather64 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + M) % wrap) {
-      const auto index = hn::LoadU(dn, reinterpret_cast<const int32_t*>(indices + i));
-      sum64 = hn::Add(sum64, hn::GatherIndex(dq, table64, hn::PromoteTo(dl, index)));
-    }
-  });
-  t.byLane64 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + M) % wrap) {
-      for (size_t l = 0; l < M; ++l)
-        lanes64[l] = table64[indices[i + l]];
-      sum64 = hn::Add(sum64, hn::Load(dq, lanes64));
-    }
-  });
+  timeReads(du, table32, indices, vectors, wrap, t.gather32, t.byLane32, sink);
+  timeReads(dh, table32, indices, vectors, wrap, t.gatherHalf, t.byLaneHalf, sink);
+  timeReads(dq, table64, indices, vectors, wrap, t.gather64, t.byLane64, sink);
+  HWY_ALIGN uint32_t lanes[N];
   t.scatter32 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap)
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = i + N < wrap ? i + N : 0)
       hn::ScatterIndex(hn::Set(du, static_cast<uint32_t>(v)), du, table32,
                        hn::BitCast(di, hn::LoadU(du, indices + i)));
   });
   t.storeByLane32 = nsPerVector(vectors, [&] {
-    for (size_t v = 0, i = 0; v < vectors; ++v, i = (i + N) % wrap) {
-      hn::Store(hn::Set(du, static_cast<uint32_t>(v)), du, lanes32);
+    for (size_t v = 0, i = 0; v < vectors; ++v, i = i + N < wrap ? i + N : 0) {
+      hn::Store(hn::Set(du, static_cast<uint32_t>(v)), du, lanes);
       for (size_t l = 0; l < N; ++l)
-        table32[indices[i + l]] = lanes32[l];
+        table32[indices[i + l]] = lanes[l];
     }
   });
-  sink += table32[indices[0]] + hn::GetLane(sum32) + hn::GetLane(sumHalf) + hn::GetLane(sum64);
+  sink += table32[indices[0]];
   return t;
 }
 

@@ -143,8 +143,10 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       }
     const VI v0 = hn::BitCast(di, i0), v1 = hn::BitCast(di, i1), v2 = hn::BitCast(di, i2);
     // The corners' outcodes, and below their positions, read lane by lane into arrays and loaded
-    // as vectors: on this machine's CPU (AMD Zen 5) a gather takes longer than its lanes' loads
-    // and stores (the fifth sitting, docs/benchmarks.md). The depth and 1 / w are gathered.
+    // as vectors: faster here than their nine gathers on this machine's CPU (AMD Zen 5), though a
+    // gather alone is not the slower (bench/gather_bench); these loads seem to overlap the group's
+    // other work better. The depth and 1 / w read so were no faster, and are gathered (the fifth
+    // sitting, docs/benchmarks.md).
     HWY_ALIGN uint32_t codes[3][kMaxN];
     for (size_t l = 0; l < N; ++l)
       for (int k = 0; k < 3; ++k)
