@@ -154,6 +154,28 @@ Scene loadScene(const std::string& path) {
   return parseScene(projection::readTextFile(path, "scene file"), path);
 }
 
+namespace {
+
+// s as a TOML basic string: quoted, with its quotes, backslashes and control characters escaped,
+// so that any string the parser accepted reads back the same.
+std::string tomlString(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20 || c == 0x7F) {
+      out += fmt::format("\\u{:04X}", c);
+    } else {
+      out += ch;
+    }
+  }
+  return out + '"';
+}
+
+} // namespace
+
 std::string writeScene(const Scene& s) {
   std::ostringstream o;
   auto num = [](double v) { return fmt::format("{:.17g}", v); };
@@ -162,7 +184,7 @@ std::string writeScene(const Scene& s) {
   };
   o << "# rtb scene\n";
   if (!s.site.empty())
-    o << "site = \"" << s.site << "\"\n";
+    o << "site = " << tomlString(s.site) << "\n";
   o << "turntable_deg = " << num(s.turntableDeg) << "\n";
   o << "lateral = " << num(s.lateral) << "\n";
   o << "phantom_triangles = " << s.phantomTriangles << "\n";
@@ -179,13 +201,13 @@ std::string writeScene(const Scene& s) {
     if (m.phantom)
       o << "phantom = \"" << phantomObjects()[static_cast<size_t>(*m.phantom)].name << "\"\n";
     else
-      o << "file = \"" << m.file << "\"\n";
+      o << "file = " << tomlString(m.file) << "\n";
     if (!m.material.empty())
-      o << "material = \"" << m.material << "\"\n";
+      o << "material = " << tomlString(m.material) << "\n";
     if (m.color)
       o << "color = " << vec(*m.color) << "\n";
     if (!m.texture.empty())
-      o << "texture = \"" << m.texture << "\"\n";
+      o << "texture = " << tomlString(m.texture) << "\n";
     o << "peel = " << num(m.peel) << "\n";
     o << "translate = " << vec(m.translate) << "\n";
     o << "scale = " << num(m.scale) << "\n";

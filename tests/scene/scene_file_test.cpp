@@ -48,6 +48,15 @@ TEST_CASE("scene files round trip through writeScene", "[scene][scenefile]") {
   const Scene back = parseScene(writeScene(s), "round.toml");
   REQUIRE(back.sameContent(s));
   REQUIRE(parseScene(writeScene(defaultScene()), "d.toml").sameContent(defaultScene()));
+  // Strings with quotes, backslashes and control characters, which the parser accepts from
+  // escapes, are written escaped (the scene fuzzer found a site path of backslashes).
+  s.site = "..\\sites\\x\"y\".toml";
+  s.meshes[1].file = "a\tb\u0001\x7f\\c.off";
+  REQUIRE(parseScene(writeScene(s), "round.toml").sameContent(s));
+  const Scene fromEscapes =
+      parseScene("site = \"a\\\\b\\\"c\"\n[[mesh]]\nphantom = \"skull\"\n", "escapes.toml");
+  REQUIRE(fromEscapes.site == "a\\b\"c");
+  REQUIRE(parseScene(writeScene(fromEscapes), "round.toml").sameContent(fromEscapes));
 }
 
 TEST_CASE("scene files: every bad input names the file, line and key", "[scene][scenefile]") {
