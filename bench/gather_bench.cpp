@@ -6,16 +6,15 @@
 //
 // On Highway's best target for the CPU: full vectors of 32-bit lanes, as many 32-bit lanes as a
 // vector holds 64-bit ones (as setup's outcodes and positions), and full vectors of 64-bit lanes
-// (as setup's depth and 1 / w), each lane read from a random place in a 64 KiB table (in the L1 or
-// L2 cache, as a frame's vertices are); and full vectors of 32-bit lanes scattered to such places,
-// against the same lanes stored one by one. Prints nanoseconds per vector, the median of 9
-// repetitions of N vectors each (default 2,000,000).
+// (as setup's depth and 1 / w), each lane read from a random place in a table of 16,384 entries
+// (64 KiB, or 128 KiB of 64-bit ones: in the L1 or L2 cache, as a frame's vertices are); and full
+// vectors of 32-bit lanes scattered to such places, against the same lanes stored one by one.
+// Prints nanoseconds per vector, the median of 9 repetitions of N vectors each (default 2,000,000).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,11 +29,11 @@
 namespace gather_bench {
 struct Times {
   const char* target = "";
-  size_t lanes32 = 0, lanesHalf = 0, lanes64 = 0;
+  size_t lanes32 = 0, lanes64 = 0; // setup's 32-bit lanes are as many as its 64-bit ones
   double gather32 = 0, byLane32 = 0, gatherHalf = 0, byLaneHalf = 0, gather64 = 0, byLane64 = 0,
          scatter32 = 0, storeByLane32 = 0; // ns per vector
 };
-inline constexpr size_t kTable = 16384; // entries of 4 bytes (or 8: 128 KiB for 64-bit lanes)
+inline constexpr size_t kTable = 16384; // entries
 inline constexpr size_t kIndices = 4096;
 } // namespace gather_bench
 #endif
@@ -97,7 +96,6 @@ Times measure(uint32_t* table32, const uint64_t* table64, const uint32_t* indice
   Times t;
   t.target = hwy::TargetName(HWY_TARGET);
   t.lanes32 = N;
-  t.lanesHalf = M;
   t.lanes64 = M;
   const size_t wrap = kIndices - std::max(N, M);
   timeReads(du, table32, indices, vectors, wrap, t.gather32, t.byLane32, sink);
@@ -133,7 +131,11 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     char* end = nullptr;
-    if (a == "--reps" && i + 1 < argc) {
+    if (a == "--reps") {
+      if (i + 1 == argc) {
+        std::fprintf(stderr, "gather_bench: --reps: needs a count\n");
+        return 2;
+      }
       const long long n = std::strtoll(argv[++i], &end, 10);
       if (*end != '\0' || n < 1 || n > 1000000000) {
         std::fprintf(stderr, "gather_bench: --reps: not a count from 1 to 1e9: %s\n", argv[i]);
@@ -172,12 +174,13 @@ int main(int argc, char** argv) {
   std::printf(
       "gather_bench: %s, ns per vector (median of %zu runs of %zu vectors; checksum %llu)\n",
       t.target, runs.size(), vectors, static_cast<unsigned long long>(sink % 1000));
-  std::printf("  %2zu lanes of 32 bits: gathered %6.2f, read lane by lane %6.2f\n", t.lanes32,
-              median(&Times::gather32), median(&Times::byLane32));
-  std::printf("  %2zu lanes of 32 bits: gathered %6.2f, read lane by lane %6.2f\n", t.lanesHalf,
-              median(&Times::gatherHalf), median(&Times::byLaneHalf));
-  std::printf("  %2zu lanes of 64 bits: gathered %6.2f, read lane by lane %6.2f\n", t.lanes64,
-              median(&Times::gather64), median(&Times::byLane64));
+  auto reads = [&](size_t lanes, int bits, double Times::*gathered, double Times::*byLane) {
+    std::printf("  %2zu lanes of %d bits: gathered %6.2f, read lane by lane %6.2f\n", lanes, bits,
+                median(gathered), median(byLane));
+  };
+  reads(t.lanes32, 32, &Times::gather32, &Times::byLane32);
+  reads(t.lanes64, 32, &Times::gatherHalf, &Times::byLaneHalf);
+  reads(t.lanes64, 64, &Times::gather64, &Times::byLane64);
   std::printf("  %2zu lanes of 32 bits: scattered %6.2f, written lane by lane %6.2f\n", t.lanes32,
               median(&Times::scatter32), median(&Times::storeByLane32));
   return 0;

@@ -12,7 +12,7 @@ fi
 grep -qE '^ +[0-9]+ lanes of 32 bits: scattered +[0-9.]+, written lane by lane +[0-9.]+$' <<<"$out" ||
   { echo "no row of scatters: $out"; exit 1; }
 grep -qE '^gather_bench: [A-Z0-9_]+, ns per vector' <<<"$out" || { echo "no header: $out"; exit 1; }
-for bad in "--reps 0" "--reps x" "--frames 3"; do
+for bad in "--reps 0" "--reps x" "--reps" "--frames 3"; do
   err=$("$bench" $bad 2>&1 >/dev/null); rc=$?
   if [ $rc != 2 ] || [ "$(wc -l <<<"$err")" != 1 ] || ! grep -q '^gather_bench: ' <<<"$err"; then
     echo "gather_bench $bad: exit $rc, stderr: $err"; exit 1
