@@ -193,13 +193,15 @@ std::string writeScene(const Scene& s) {
   if (s.targetFps > 0.0)
     o << "target_fps = " << num(s.targetFps) << "\n";
   if (s.popup) {
-    o << "\n[popup]\nobject = \"" << phantomObjects()[static_cast<size_t>(*s.popup)].name << "\"\n";
+    o << "\n[popup]\nobject = " << tomlString(phantomObjects()[static_cast<size_t>(*s.popup)].name)
+      << "\n";
     o << "t = " << num(s.popupT) << "\n";
   }
   for (const SceneMesh& m : s.meshes) {
     o << "\n[[mesh]]\n";
     if (m.phantom)
-      o << "phantom = \"" << phantomObjects()[static_cast<size_t>(*m.phantom)].name << "\"\n";
+      o << "phantom = " << tomlString(phantomObjects()[static_cast<size_t>(*m.phantom)].name)
+        << "\n";
     else
       o << "file = " << tomlString(m.file) << "\n";
     if (!m.material.empty())
