@@ -173,8 +173,10 @@ Volume parseLabelVolume(std::string bytes, const std::string& path) {
       if (name == "data file" || name == "datafile")
         throw projection::InputError(path, int(line), "data file",
                                      "a detached data file is not read (attach the data)");
+      // Teem looks for the ":=" only before the first ": " (and names the key in its
+      // message, through a fixed buffer, when it is not there).
       const size_t kv = l.find(":=");
-      if (kv == std::string_view::npos || kv == 0 || l.size() > kMaxKeyValue)
+      if (kv == std::string_view::npos || kv == 0 || kv > colon || l.size() > kMaxKeyValue)
         throw bad(fmt::format("neither a field of a labelled volume nor a key/value pair of at "
                               "most {} characters: {}",
                               kMaxKeyValue, projection::quote(l)));

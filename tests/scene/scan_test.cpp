@@ -222,6 +222,13 @@ TEST_CASE("bad labelled volumes are one input error each", "[scene][scan]") {
   refused(s.write("short.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: "
                                 "raw\nSegment0_Name:=skull\nSegment0_LabelValue:=1\n\nab"),
           "data");
+  // Teem looks for ":=" only before a line's first ": ", and names the line's key in its
+  // message when that fails, through a fixed buffer (a long one overflowed its stack
+  // under the fuzzer): such a line is refused before Teem reads it.
+  refused(s.write("key.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n" +
+                                  std::string(1500, 'k') + ": v:=w\nencoding: raw\n\n" +
+                                  std::string(8, '\1')),
+          "key/value");
   refused(s.write("detached.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n"
                                    "encoding: raw\ndata file: /etc/hostname\n\n"),
           "detached");
