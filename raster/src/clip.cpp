@@ -53,72 +53,80 @@ bool lexLess(const PolyVertex& a, const PolyVertex& b, int nUser) {
   return std::lexicographical_compare(a.user, a.user + nUser, b.user, b.user + nUser);
 }
 
-// The point where the edge a-b crosses the plane (da, db: distances, opposite signs),
-// computed from the end nearer the plane (t <= 1/2), ties going to the lexicographically
+// The point where the edge a-b crosses the plane (da, db: distances, opposite signs), written
+// to r, computed from the end nearer the plane (t <= 1/2), ties going to the lexicographically
 // smaller end. From the far end, t rounds to 1 when the ends differ enormously in size
 // (w = 4e36 at one end, 9e-36 at the other) and a + t (b - a) cancels to w = 0; from the
 // near end the step is small and nothing cancels. Both triangles that share an edge see
-// the same ends and distances, so they cut it from the same end, to the same point.
-PolyVertex intersect(const PolyVertex& a, double da, const PolyVertex& b, double db, int nUser) {
+// the same ends and distances, so they cut it from the same end, to the same point. The
+// user distances past nUser are left unset: nothing reads them.
+void intersect(const PolyVertex& a, double da, const PolyVertex& b, double db, int nUser,
+               PolyVertex& r) {
   if (std::abs(db) < std::abs(da) || (std::abs(db) == std::abs(da) && lexLess(b, a, nUser)))
-    return intersect(b, db, a, da, nUser);
+    return intersect(b, db, a, da, nUser, r);
   const double t = da / (da - db);
-  PolyVertex r;
   r.clip = a.clip + t * (b.clip - a.clip);
   r.bary = a.bary + t * (b.bary - a.bary);
   for (int i = 0; i < nUser; ++i)
     r.user[i] = a.user[i] + t * (b.user[i] - a.user[i]);
-  std::fill(r.user + nUser, r.user + kMaxClipPlanes, 0.0);
-  return r;
 }
 
 } // namespace
 
+// The polygon is a list of indices into a pool of vertices (the corners, then each cut's
+// new points), so that a plane's pass copies indices, not vertices, and each vertex's
+// distance to the plane is computed once.
 void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,
                   uint32_t t, const uint32_t idx[3], ClipOutput& out) {
-  PolyVertex bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
+  // A convex polygon gains at most one vertex a plane, from at most two new points.
+  PolyVertex pool[3 + 2 * kAllPlanes];
+  uint8_t bufA[3 + kAllPlanes], bufB[3 + kAllPlanes];
+  double dist[3 + kAllPlanes];
   const size_t nVertices = draw.positions.size();
   ++out.needClipping;
-  PolyVertex* in = bufA;
-  PolyVertex* next = bufB;
-  int n = 3;
+  uint8_t* in = bufA;
+  uint8_t* next = bufB;
+  int n = 3, pooled = 3;
   const int nUser =
       static_cast<int>(std::bit_width(draw.clipPlaneMask & ((1u << kMaxClipPlanes) - 1)));
   for (int k = 0; k < 3; ++k) {
-    in[k].clip = glm::dvec4(v.clip[idx[k]]);
-    in[k].bary = glm::dvec3(kCornerBary[k]);
-    for (int i = 0; i < kMaxClipPlanes; ++i)
-      in[k].user[i] = i < nUser ? v.planeDistances[i * nVertices + idx[k]] : 0.0;
+    pool[k].clip = glm::dvec4(v.clip[idx[k]]);
+    pool[k].bary = glm::dvec3(kCornerBary[k]);
+    for (int i = 0; i < nUser; ++i)
+      pool[k].user[i] = v.planeDistances[i * nVertices + idx[k]];
+    in[k] = static_cast<uint8_t>(k);
   }
   const uint32_t planes = v.outcodes[idx[0]] | v.outcodes[idx[1]] | v.outcodes[idx[2]];
   for (int p = 0; p < kAllPlanes && n >= 3; ++p) {
     if (!(planes & (1u << p)))
       continue;
+    for (int k = 0; k < n; ++k)
+      dist[k] = planeDistance(pool[in[k]], p, vp);
     int m = 0;
     for (int k = 0; k < n; ++k) {
-      const PolyVertex& a = in[k];
-      const PolyVertex& b = in[(k + 1) % n];
-      const double da = planeDistance(a, p, vp), db = planeDistance(b, p, vp);
+      const int k1 = k + 1 == n ? 0 : k + 1;
+      const double da = dist[k], db = dist[k1];
       if (da >= 0.0)
-        next[m++] = a;
-      if ((da >= 0.0) != (db >= 0.0))
-        next[m++] = intersect(a, da, b, db, nUser);
+        next[m++] = in[k];
+      if ((da >= 0.0) != (db >= 0.0)) {
+        intersect(pool[in[k]], da, pool[in[k1]], db, nUser, pool[pooled]);
+        next[m++] = static_cast<uint8_t>(pooled++);
+      }
     }
     std::swap(in, next);
     n = m;
   }
   WindowVertex wv[3 + kAllPlanes];
   for (int k = 0; k < n; ++k)
-    wv[k] = toWindow(glm::vec4(in[k].clip), vp);
+    wv[k] = toWindow(glm::vec4(pool[in[k]].clip), vp);
   for (int k = 1; k + 1 < n; ++k) { // fan
-    ClippedTriangle r;
+    out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
+    ClippedTriangle& r = out.clipped.emplace_back();
     const int pv[3] = {0, k, k + 1};
     for (int j = 0; j < 3; ++j) {
       r.v[j] = wv[pv[j]];
-      r.bary[j] = glm::vec3(in[pv[j]].bary);
+      r.bary[j] = glm::vec3(pool[in[pv[j]]].bary);
     }
-    out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
-    out.clipped.push_back(r);
   }
 }
 
