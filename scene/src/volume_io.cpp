@@ -6,10 +6,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 #include <teem/nrrd.h>
+#include <zlib.h>
 
 #include <projection/errors.h>
 #include <projection/input.h>
@@ -17,6 +21,33 @@
 
 namespace scene {
 namespace {
+
+// Whether the gzip stream at the start of data decodes to at least `need` bytes, and on to its
+// end (its check sum verified) or a while past them. Teem leaks its zlib state when a stream
+// fails to decode (_nrrdGzOpen), so a gzip-encoded volume's data is decoded here first, and Teem
+// reads only a stream that this accepts.
+bool gzipDecodes(std::string_view data, size_t need) {
+  if (data.size() > std::numeric_limits<uInt>::max())
+    return false;
+  z_stream z{};
+  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) // the gzip wrapper
+    return false;
+  const size_t most = need + (size_t(1) << 16); // past what Teem reads of a longer stream
+  std::vector<unsigned char> out(std::min<size_t>(most, size_t(1) << 20));
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  z.avail_in = static_cast<uInt>(data.size());
+  size_t got = 0;
+  int r = Z_OK;
+  while (r == Z_OK && got < most) {
+    z.next_out = out.data();
+    z.avail_out = static_cast<uInt>(std::min(out.size(), most - got));
+    const uInt before = z.avail_out;
+    r = inflate(&z, Z_NO_FLUSH);
+    got += before - z.avail_out;
+  }
+  inflateEnd(&z);
+  return got >= need && (r == Z_OK || r == Z_STREAM_END);
+}
 
 std::string teemError() {
   char* e = biffGetDone(NRRD);
@@ -200,12 +231,14 @@ Volume parseLabelVolume(std::string bytes, const std::string& path) {
     return std::unique_ptr<FILE, int (*)(FILE*)>(f, &std::fclose);
   };
   std::unique_ptr<Nrrd, NrrdNuke> n(nrrdNew());
+  bool gzip = false;
   {
     std::unique_ptr<NrrdIoState, IoNix> io(nrrdIoStateNew());
     io->skipData = AIR_TRUE;
     auto f = open();
     if (nrrdRead(n.get(), f.get(), io.get()))
       throw fail("header", teemError());
+    gzip = io->encoding == nrrdEncodingGzip;
   }
   if (n->dim != 3)
     throw fail("dimension", fmt::format("a labelled volume has 3 dimensions, not {}", n->dim));
@@ -276,7 +309,10 @@ Volume parseLabelVolume(std::string bytes, const std::string& path) {
     throw fail("labels", "no labels are named (3D Slicer's Segment<N>_Name and "
                          "Segment<N>_LabelValue fields)");
 
-  // Then the data.
+  // Then the data, which follows the header's empty line.
+  if (gzip &&
+      !gzipDecodes(std::string_view(bytes).substr(headerEnd + 2), v.voxels() * nrrdTypeSize[type]))
+    throw fail("data", "the gzip data does not decode to the volume's voxels");
   n.reset(nrrdNew());
   {
     auto f = open();

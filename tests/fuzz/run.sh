@@ -19,7 +19,8 @@ for name in mesh site scene matrix raster volume template; do
   mkdir -p "$out/corpus"
   dict=()
   [ -f "tests/fuzz/$name.dict" ] && dict=(-dict="tests/fuzz/$name.dict")
-  # Teem leaks its zlib state when a gzip stream fails to decode (_nrrdGzOpen): the one
+  # Teem leaks some of its error state on malformed headers (and its zlib state when a gzip
+  # stream fails to decode, which the reader now checks first with zlib): the one
   # check the volume target goes without (docs/conventions.md, "Hostile input and fuzzing").
   leaks=()
   [ "$name" = volume ] && leaks=(-detect_leaks=0)

@@ -229,6 +229,18 @@ TEST_CASE("bad labelled volumes are one input error each", "[scene][scan]") {
                                   std::string(1500, 'k') + ": v:=w\nencoding: raw\n\n" +
                                   std::string(8, '\1')),
           "key/value");
+  // Gzip data that does not decode is refused before Teem reads it (Teem leaks its zlib state on
+  // such a stream): one corrupted in the middle, one cut short.
+  {
+    const std::string file = testutil::slurp(good);
+    const size_t data = file.find("\n\n") + 2;
+    std::string corrupt = file;
+    for (size_t i = data + 20; i < data + 40 && i < corrupt.size(); ++i)
+      corrupt[i] = static_cast<char>(corrupt[i] ^ 0x5A);
+    refused(s.write("corrupt.seg.nrrd", corrupt), "the gzip data does not decode");
+    refused(s.write("cut.seg.nrrd", file.substr(0, data + (file.size() - data) / 2)),
+            "the gzip data does not decode");
+  }
   refused(s.write("detached.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n"
                                    "encoding: raw\ndata file: /etc/hostname\n\n"),
           "detached");
