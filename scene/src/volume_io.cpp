@@ -25,7 +25,9 @@ namespace {
 // Whether the gzip stream at the start of data decodes to at least `need` bytes, and on to its
 // end (its check sum verified) or a while past them. Teem leaks its zlib state when a stream
 // fails to decode (_nrrdGzOpen), so a gzip-encoded volume's data is decoded here first, and Teem
-// reads only a stream that this accepts.
+// reads only a stream that this accepts. The stream is decoded twice, here into a buffer of at
+// most 1 MiB and then by Teem: keeping this decoding for Teem would hold a second copy of the
+// voxels (up to 1 GiB), and a labelled volume is read once per phantom.
 bool gzipDecodes(std::string_view data, size_t need) {
   if (data.size() > std::numeric_limits<uInt>::max())
     return false;
