@@ -234,6 +234,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         VI edgeAI[3], edgeBI[3];
         VL edgeKI[3];
         const VD smallEdge = hn::Set(dd, kSmallEdge);
+        const VD toInt64 = hn::Set(dd, 6755399441055744.0); // 1.5 * 2^52
         MD shortEdges = hn::Eq(zero, zero);
         for (int e = 0; e < 3; ++e) {
           const VD xa = xs[e], ya = ys[e], xb = xs[(e + 1) % 3], yb = ys[(e + 1) % 3];
@@ -248,7 +249,10 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           ek[e] = hn::Floor(hn::Mul(k, toPixels));
           edgeAI[e] = hn::DemoteTo(di, a);
           edgeBI[e] = hn::DemoteTo(di, b);
-          edgeKI[e] = hn::ConvertTo(dl, ek[e]);
+          // ek is an integer below 2^41 in magnitude: added to 1.5 * 2^52 it is the low bits of
+          // the sum, exactly (a cheaper conversion than ConvertTo's, whose fix-up for values beyond
+          // int64 is never needed).
+          edgeKI[e] = hn::Sub(hn::BitCast(dl, hn::Add(ek[e], toInt64)), hn::BitCast(dl, toInt64));
           shortEdges = hn::And(
               shortEdges, hn::And(hn::Lt(hn::Abs(a), smallEdge), hn::Lt(hn::Abs(b), smallEdge)));
           hn::Store(edgeAI[e], di, edgeA[e]);
@@ -262,7 +266,13 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         auto covers = hn::Lt(centres, zero); // none yet
         for (int c = 0; c < kFewCentres; ++c) {
           const VD kc = hn::Set(dd, c);
-          const VD j = hn::Floor(hn::Div(kc, w)), i = hn::Sub(kc, hn::Mul(j, w));
+          // Centre c of the box, row j = floor(c / w) and column i = c - j w, with no division: j
+          // counts the m in 1..c with m w <= c, that is w <= floor(c / m) (w >= 1 in every lane
+          // kept).
+          VD j = zero;
+          for (int m = 1; m <= c; ++m)
+            j = hn::Add(j, hn::IfThenElseZero(hn::Le(w, hn::Set(dd, c / m)), one));
+          const VD i = hn::Sub(kc, hn::Mul(j, w));
           const VD px = hn::Add(minX, i), py = hn::Add(minY, j);
           auto centreIn = hn::Lt(kc, centres);
           for (int e = 0; e < 3; ++e)
