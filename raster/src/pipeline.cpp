@@ -208,12 +208,11 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     TransformedVertices& tv = vertices[di];
     const size_t n = d.positions.size();
     tv.clip.resize(n);
-    tv.outcodes.resize(n);
     // Distances only where the draw has user planes (else the vector stays empty); every
     // one is written by transformVertices.
     tv.planeDistances.resize(d.clipPlaneMask ? n * kMaxClipPlanes : 0);
-    tv.windowXY.resize(n);
-    tv.windowZW.resize(n);
+    tv.outcodes.resize(n);
+    tv.projected.resize(n);
     for (size_t f = 0; f < n; f += kVerticesPerChunk)
       vchunks.push_back({static_cast<uint32_t>(di), f, std::min(n, f + kVerticesPerChunk)});
     stats.submitted += d.indices.size() / 3;

@@ -30,8 +30,9 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Vertex indices in lanes are 32-bit (signed: promoted, they address the depth and 1 / w of
-// windowZW at 2 v + 1); a draw with more vertices goes through the plain stages.
+// Vertex indices in lanes are 32-bit (signed: promoted to 64 bits, they address the depth and
+// 1 / w of the projected vertices, as doubles, at 3 v and 3 v + 1); a draw with more vertices goes
+// through the plain stages.
 inline constexpr size_t kMaxLaneVertices = size_t(1) << 30;
 
 inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVertices& v,
@@ -87,7 +88,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   const VD toPixels = hn::Set(dd, 1.0 / kSubPixels); // exact: a power of two
   const VD half = hn::Set(dd, kSubPixels / 2);
   const VU notFinite = hn::Set(du, kNotFinite);
-  const double* zwBase = &v.windowZW[0].x;
+  const double* zwBase = &v.projected[0].z; // vertex i's z at 3 i, its 1 / w at 3 i + 1
   // A record the clipper's triangles are set up in; appended (of submitted triangle t) and binned
   // by emit.
   TriangleSetup s;
@@ -171,7 +172,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       HWY_ALIGN int32_t corner[3][2 * kMaxN];
       for (size_t l = 0; l < N; ++l)
         for (int k = 0; k < 3; ++k)
-          std::memcpy(&corner[k][2 * l], &v.windowXY[idxs[3 * l + k]], 8);
+          std::memcpy(&corner[k][2 * l], &v.projected[idxs[3 * l + k]].XY, 8);
       VI X[3], Y[3];
       for (int k = 0; k < 3; ++k)
         hn::LoadInterleaved2(di, corner[k], X[k], Y[k]);
@@ -208,8 +209,10 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           hn::Store(boxI[k], di, box[k]);
         // Window depth and 1 / w of each corner.
         auto zw = [&](VI vi, int k) {
-          return hn::GatherIndex(dd, zwBase,
-                                 hn::Add(hn::ShiftLeft<1>(hn::PromoteTo(dl, vi)), hn::Set(dl, k)));
+          return hn::GatherIndex(
+              dd, zwBase,
+              hn::Add(hn::Add(hn::ShiftLeft<1>(hn::PromoteTo(dl, vi)), hn::PromoteTo(dl, vi)),
+                      hn::Set(dl, k)));
         };
         const VD z0 = zw(v0, 0), w0 = zw(v0, 1);
         VD z1 = zw(v1, 0), w1 = zw(v1, 1), z2 = zw(v2, 0), w2 = zw(v2, 1);

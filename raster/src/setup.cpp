@@ -141,9 +141,12 @@ uint32_t setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transf
     bool kept;
     if (r.clipped == kUnclipped) {
       const uint32_t* idx = &draw.indices[3 * size_t(r.triangle)];
-      const glm::i32vec2 xy[3] = {v.windowXY[idx[0]], v.windowXY[idx[1]], v.windowXY[idx[2]]};
+      const ProjectedVertex* p[3] = {&v.projected[idx[0]], &v.projected[idx[1]],
+                                     &v.projected[idx[2]]};
+      const glm::i32vec2 xy[3] = {p[0]->XY, p[1]->XY, p[2]->XY};
       kept = setupOne(
-          xy, [&](int k) { return v.windowZW[idx[k]]; }, kCornerBary, cull, vp, s, counts);
+          xy, [&](int k) { return glm::dvec2(p[k]->z, p[k]->invW); }, kCornerBary, cull, vp, s,
+          counts);
     } else {
       kept = setupClipped(in.clipped[r.clipped], cull, vp, s, counts);
     }

@@ -4,6 +4,7 @@
 // resolve.cpp; pipeline.cpp runs them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -54,16 +55,25 @@ struct WindowVertex {
   double invW;     // 1 / w
 };
 
+// A vertex's window position, depth and 1 / w, together: setup reads all three for a triangle it
+// keeps, from one record rather than two arrays (a million triangles, whose vertices do not stay in
+// cache, drew 2-3 % faster so; docs/benchmarks.md, the seventh sitting).
+struct ProjectedVertex {
+  glm::i32vec2 XY; // sub-pixels, |X|, |Y| <= 2^23
+  double z;        // window depth
+  double invW;     // 1 / w
+};
+static_assert(sizeof(ProjectedVertex) == 24 && offsetof(ProjectedVertex, z) == 8);
+
 // vertex: per draw, clip-space positions, user-plane distances, outcodes, and the
 // window vertices of those inside every plane.
 struct TransformedVertices {
   std::vector<glm::vec4> clip;
   // Plane-major: plane i of vertex v at i * (vertex count) + v; empty without user planes.
   std::vector<float> planeDistances;
-  std::vector<uint32_t> outcodes; // bit set: outside that plane
-  // Valid where outcodes == 0. Kept apart: culling reads only the positions.
-  std::vector<glm::i32vec2> windowXY;
-  std::vector<glm::dvec2> windowZW; // window depth, 1 / w
+  // Apart from the rest: the trivial tests read only the outcodes.
+  std::vector<uint32_t> outcodes;         // bit set: outside that plane
+  std::vector<ProjectedVertex> projected; // valid where outcodes == 0
 };
 
 // Guard-band factors: |x| <= guardX * w keeps window x within the guard band.

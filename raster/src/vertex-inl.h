@@ -32,6 +32,8 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   using VF = hn::Vec<decltype(df)>;
   using VD = hn::Vec<decltype(dd)>;
   using VU = hn::Vec<decltype(du)>;
+  const hn::Rebind<uint64_t, decltype(dd)> du64;
+  using VU64 = hn::Vec<decltype(du64)>;
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(double);
   const size_t N = hn::Lanes(dd);
   if (first >= last)
@@ -62,8 +64,8 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   };
 
   // One group of N vertices: positions from pos, results to the given places.
-  auto group = [&](const float* pos, float* clip, uint32_t* codes, float* const* dist, int32_t* xy,
-                   double* zw) {
+  auto group = [&](const float* pos, float* clip, uint32_t* codes, float* const* dist,
+                   ProjectedVertex* proj) {
     VF px, py, pz;
     hn::LoadInterleaved3(df, pos, px, py, pz);
     const VF cx = row(0, px, py, pz), cy = row(1, px, py, pz), cz = row(2, px, py, pz),
@@ -105,22 +107,24 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     const VD wy =
         hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cy), invW), one), hn::Set(dd, 0.5 * vp.height));
     const VD wz = hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cz), invW), one), hn::Set(dd, 0.5));
-    // Valid where the code is 0 (stages.h); nothing reads the other lanes.
+    // Valid where the code is 0 (stages.h); nothing reads the other lanes. The records as three
+    // 64-bit fields: X and Y, z, 1 / w.
     const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
-    hn::StoreInterleaved2(snap(hn::Mul(wx, sub)), snap(hn::Mul(wy, sub)), di, xy);
-    hn::StoreInterleaved2(wz, invW, dd, zw);
+    auto widen = [&](hn::Vec<decltype(di)> x) { return hn::PromoteTo(du64, hn::BitCast(du, x)); };
+    const VU64 xy =
+        hn::Or(widen(snap(hn::Mul(wx, sub))), hn::ShiftLeft<32>(widen(snap(hn::Mul(wy, sub)))));
+    hn::StoreInterleaved3(xy, hn::BitCast(du64, wz), hn::BitCast(du64, invW), du64,
+                          reinterpret_cast<uint64_t*>(proj));
   };
 
   float* clipOut = &out.clip[0].x;
-  int32_t* xyOut = &out.windowXY[0].x;
-  double* zwOut = &out.windowZW[0].x;
   float* dist[kMaxClipPlanes];
   size_t v = first;
   for (; v + N <= last; v += N) {
     for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
       dist[i] = out.planeDistances.data() + i * stride + v;
-    group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v, dist, xyOut + 2 * v,
-          zwOut + 2 * v);
+    group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v, dist,
+          out.projected.data() + v);
   }
   if (v == last)
     return;
@@ -128,19 +132,17 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   const size_t n = last - v;
   HWY_ALIGN float pos[3 * kMaxN] = {}, clip[4 * kMaxN], distT[kMaxClipPlanes][kMaxN];
   HWY_ALIGN uint32_t codes[kMaxN];
-  HWY_ALIGN int32_t xy[2 * kMaxN];
-  HWY_ALIGN double zw[2 * kMaxN];
+  HWY_ALIGN ProjectedVertex proj[kMaxN];
   std::memcpy(pos, &draw.positions[v].x, n * 3 * sizeof(float));
   float* distP[kMaxClipPlanes];
   for (int i = 0; i < kMaxClipPlanes; ++i)
     distP[i] = distT[i];
-  group(pos, clip, codes, distP, xy, zw);
+  group(pos, clip, codes, distP, proj);
   std::memcpy(clipOut + 4 * v, clip, n * 4 * sizeof(float));
-  std::memcpy(out.outcodes.data() + v, codes, n * sizeof(uint32_t));
   for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
     std::memcpy(out.planeDistances.data() + i * stride + v, distT[i], n * sizeof(float));
-  std::memcpy(xyOut + 2 * v, xy, n * 2 * sizeof(int32_t));
-  std::memcpy(zwOut + 2 * v, zw, n * 2 * sizeof(double));
+  std::memcpy(out.outcodes.data() + v, codes, n * sizeof(uint32_t));
+  std::memcpy(out.projected.data() + v, proj, n * sizeof(ProjectedVertex));
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

@@ -6,6 +6,7 @@
 // partial group.
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -105,16 +106,16 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
         TransformedVertices tv;
         const size_t n = positions.size();
         tv.clip.assign(n, glm::vec4(-7.0f));
-        tv.outcodes.assign(n, 0xDEADu);
         tv.planeDistances.assign(n * kMaxClipPlanes, -7.0f);
-        tv.windowXY.assign(n, glm::i32vec2(-7));
-        tv.windowZW.assign(n, glm::dvec2(-7.0));
+        tv.outcodes.assign(n, 0xDEADu);
+        const ProjectedVertex untouched{glm::i32vec2(-7), -7.0, -7.0};
+        tv.projected.assign(n, untouched);
         kernel(d, vp, first, last, tv);
         for (size_t v = 0; v < n; ++v) {
           CAPTURE(first, last, v);
           if (v < first || v >= last) { // untouched
             REQUIRE(tv.outcodes[v] == 0xDEADu);
-            REQUIRE(tv.windowXY[v] == glm::i32vec2(-7));
+            REQUIRE(std::memcmp(&tv.projected[v], &untouched, sizeof untouched) == 0);
             continue;
           }
           const Expected e = reference(d, vp, positions[v]);
@@ -126,9 +127,10 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
                 same(tv.planeDistances[i * n + v], (d.clipPlaneMask >> i) & 1 ? e.dist[i] : 0.0f));
           if (e.code == 0) {
             const WindowVertex w = toWindow(e.clip, vp);
-            REQUIRE(tv.windowXY[v] == w.XY);
-            REQUIRE(std::bit_cast<uint64_t>(tv.windowZW[v].x) == std::bit_cast<uint64_t>(w.z));
-            REQUIRE(std::bit_cast<uint64_t>(tv.windowZW[v].y) == std::bit_cast<uint64_t>(w.invW));
+            REQUIRE(tv.projected[v].XY == w.XY);
+            REQUIRE(std::bit_cast<uint64_t>(tv.projected[v].z) == std::bit_cast<uint64_t>(w.z));
+            REQUIRE(std::bit_cast<uint64_t>(tv.projected[v].invW) ==
+                    std::bit_cast<uint64_t>(w.invW));
           }
         }
       }
@@ -254,10 +256,10 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
       TransformedVertices tv;
       const size_t n = positions.size();
       tv.clip.resize(n);
-      tv.outcodes.resize(n);
       tv.planeDistances.resize(planes ? n * kMaxClipPlanes : 0);
-      tv.windowXY.resize(n);
-      tv.windowZW.resize(n);
+      tv.outcodes.resize(n);
+      tv.outcodes.resize(n);
+      tv.projected.resize(n);
       kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
       // Every start of a short run of triangles (partial lane groups of every size), then all.
       for (uint32_t first : {0u, 1u, 5u, 13u})
@@ -331,8 +333,7 @@ TEST_CASE("the fused clip and setup kernels report the first index out of range,
   TransformedVertices tv;
   tv.clip.resize(3);
   tv.outcodes.resize(3);
-  tv.windowXY.resize(3);
-  tv.windowZW.resize(3);
+  tv.projected.resize(3);
   kernels(Isa::Scalar).transformVertices(d, vp, 0, 3, tv);
   for (Isa isa : supportedIsas()) {
     CAPTURE(toString(isa));
@@ -388,8 +389,7 @@ TEST_CASE("the rasterise kernel compiled for the common state draws what the one
   TransformedVertices tv;
   tv.clip.resize(n);
   tv.outcodes.resize(n);
-  tv.windowXY.resize(n);
-  tv.windowZW.resize(n);
+  tv.projected.resize(n);
   kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
   ClipOutput clipped;
   std::vector<TriangleSetup> setups;
