@@ -222,39 +222,33 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
 }
 
 // The set-up records ahead in the bin whose cache lines are asked for early: the record (setup
-// streamed it to memory), the triangle's indices, and its normals (read from the indices
-// prefetched before). A frame of a million triangles draws 5 % faster for the last two (the
-// headline's vertices stay in cache; docs/benchmarks.md).
-inline constexpr size_t kRecordsAhead = 8, kIndicesAhead = 4, kNormalsAhead = 2;
+// streamed it to memory; both its lines), and the normals of its vertices (whose indices the
+// record holds, read from one prefetched before). A frame of a million triangles draws 5 % faster
+// for the normals (the headline's vertices stay in cache; docs/benchmarks.md).
+inline constexpr size_t kRecordsAhead = 8, kNormalsAhead = 2;
 inline constexpr size_t kCacheLine = 64;
 
 template <bool kCommon>
 HWY_INLINE uint64_t rasterizeBinT(const TriangleSetup* setups, std::span<const uint32_t> bin,
                                   const DrawCall& draw, ShadeInputs& in, const TileRect& rect,
                                   Framebuffer& fb) {
+  static_assert(sizeof(TriangleSetup) % kCacheLine == 0 && alignof(TriangleSetup) == kCacheLine);
   const Modes<kCommon> m{draw.state, in};
-  const uint32_t* indices = draw.indices.data();
   const glm::vec3* normals = draw.normals.data();
   uint64_t written = 0;
   for (size_t j = 0; j < bin.size(); ++j) {
     if (j + kRecordsAhead < bin.size()) {
-      // Every line the record touches: a record of 112 bytes spans three 64-byte lines when it
-      // starts past the first 16 bytes of one (a million triangles draw 4-5 % faster for the
-      // middle line; docs/benchmarks.md).
       const char* ahead = reinterpret_cast<const char*>(&setups[bin[j + kRecordsAhead]]);
       for (size_t b = 0; b < sizeof(TriangleSetup); b += kCacheLine)
         hwy::Prefetch(ahead + b);
-      hwy::Prefetch(ahead + sizeof(TriangleSetup) - 1);
     }
-    if (j + kIndicesAhead < bin.size())
-      hwy::Prefetch(&indices[3 * size_t(setups[bin[j + kIndicesAhead]].triangle)]);
     if (m.hasNormals() && j + kNormalsAhead < bin.size()) {
-      const uint32_t* ahead = &indices[3 * size_t(setups[bin[j + kNormalsAhead]].triangle)];
+      const uint32_t* ahead = setups[bin[j + kNormalsAhead]].idx;
       for (int k = 0; k < 3; ++k)
         hwy::Prefetch(&normals[ahead[k]]);
     }
     const TriangleSetup& t = setups[bin[j]];
-    in.idx = &indices[3 * size_t(t.triangle)];
+    in.idx = t.idx;
     in.primitiveId = draw.primitiveBase + t.triangle;
     written += rasterizeTriangle<kCommon>(t, in, rect, fb);
   }

@@ -69,16 +69,16 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   // Lane results, read back one kept lane at a time (written for every group with a kept lane
   // before it is read; zeroed once so that no compiler need prove it). The records themselves are
   // laid out by interleaving stores, already in their place in memory: 16 bytes c of lane l's
-  // record are chunks[c][16 l ...], so that each kept lane's record is streamed out with seven
+  // record are chunks[c][16 l ...], so that each kept lane's record is streamed out with eight
   // 16-byte loads and no field copied on its own. The edges and the box are also kept by field,
   // for binning.
-  static_assert(sizeof(TriangleSetup) == kRecordChunks * 16 && offsetof(TriangleSetup, B) == 12 &&
-                    offsetof(TriangleSetup, K) == 24 && offsetof(TriangleSetup, minX) == 48 &&
-                    offsetof(TriangleSetup, depth) == 56 && offsetof(TriangleSetup, invW) == 68 &&
-                    offsetof(TriangleSetup, baryOverW) == 80 &&
-                    offsetof(TriangleSetup, triangle) == 104 &&
-                    offsetof(TriangleSetup, smallEdges) == 108,
-                "the record's chunks below");
+  static_assert(
+      sizeof(TriangleSetup) == kRecordChunks * 16 && offsetof(TriangleSetup, B) == 12 &&
+          offsetof(TriangleSetup, K) == 24 && offsetof(TriangleSetup, minX) == 48 &&
+          offsetof(TriangleSetup, depth) == 56 && offsetof(TriangleSetup, invW) == 68 &&
+          offsetof(TriangleSetup, baryOverW) == 80 && offsetof(TriangleSetup, triangle) == 104 &&
+          offsetof(TriangleSetup, smallEdges) == 108 && offsetof(TriangleSetup, idx) == 112,
+      "the record's chunks below");
   alignas(64) unsigned char chunks[kRecordChunks][16 * kMaxN] = {};
   HWY_ALIGN int32_t edgeA[3][kMaxN] = {}, edgeB[3][kMaxN] = {}, box[4][kMaxN] = {};
   HWY_ALIGN int64_t edgeK[3][kMaxN] = {};
@@ -99,7 +99,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
   };
   auto emit = [&](uint32_t t) {
     grow();
-    s.triangle = t;
+    setTriangle(s, draw, t);
     binTriangle(s, n, grid, bins);
     storeStreaming(s, out[n]);
     ++n;
@@ -311,7 +311,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         fit(zw0, b21, b22, p[3]);
         // The records, chunk by chunk (the field offsets are asserted above): A, B[0]; B[1] and
         // B[2], K[0]; K[1], K[2]; the box as two pairs of int16, depth[0..1]; depth[2], 1 / w;
-        // b1 / w; b2 / w, the triangle and whether its edges are small.
+        // b1 / w; b2 / w, the triangle and whether its edges are small; the vertex indices.
         const VI lo16 = hn::Set(di, 0xFFFF);
         auto pair16 = [&](VI a, VI b) { return hn::Or(hn::And(a, lo16), hn::ShiftLeft<16>(b)); };
         const VL lo32 = hn::Set(dl, 0xFFFFFFFFll);
@@ -330,6 +330,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         hn::StoreInterleaved4(p[3][1], p[3][2], triangles,
                               hn::DemoteTo(di, hn::IfThenElseZero(shortEdges, one)), di,
                               chunk32(6));
+        hn::StoreInterleaved4(v0, v1, v2, hn::Zero(di), di, chunk32(7));
       }
     }
     // The kept lanes and the clipper's fans, in submission order.

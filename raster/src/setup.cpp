@@ -152,7 +152,7 @@ uint32_t setupTriangles(const ClipOutput& in, const DrawCall& draw, const Transf
     }
     if (!kept)
       continue;
-    s.triangle = r.triangle;
+    setTriangle(s, draw, r.triangle);
     binTriangle(s, n, grid, bins);
     storeStreaming(s, out[n]);
     ++n;

@@ -133,8 +133,8 @@ void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const View
 //
 // Edge e covers pixel (i, j) iff F_e(i, j) = A[e] i + B[e] j + K[e] >= 0; the top-left
 // rule is folded into K. Planes are p[0] * (x - minX) + p[1] * (y - minY) + p[2] at the
-// pixel centre (x, y) = (i + 0.5, j + 0.5).
-struct alignas(16) TriangleSetup {
+// pixel centre (x, y) = (i + 0.5, j + 0.5). 128 bytes, aligned to them: two cache lines.
+struct alignas(64) TriangleSetup {
   int32_t A[3], B[3];
   int64_t K[3];
   int16_t minX, minY, maxX, maxY; // pixels whose centres the bounding box holds, clamped
@@ -144,7 +144,21 @@ struct alignas(16) TriangleSetup {
   float baryOverW[2][3];          // b1 / w, b2 / w (source barycentrics)
   uint32_t triangle;              // in the draw of its chunk
   uint32_t smallEdges;            // 1: every edge shorter than kSmallEdge on both axes, else 0
+  // The triangle's vertex indices in the draw, for its attributes: read here, in the record's
+  // second line, rather than from the draw's index array (one more line per triangle, whose
+  // address waits on the record).
+  uint32_t idx[3];
+  uint32_t unused; // 0
 };
+static_assert(sizeof(TriangleSetup) == 128);
+
+// Names the record's triangle: the submitted triangle t of the draw, and its vertex indices.
+inline void setTriangle(TriangleSetup& s, const DrawCall& draw, uint32_t t) {
+  s.triangle = t;
+  for (int k = 0; k < 3; ++k)
+    s.idx[k] = draw.indices[3 * size_t(t) + k];
+  s.unused = 0;
+}
 
 // Sub-pixels (16 pixels): a triangle whose every edge is shorter than this on both axes has edge
 // functions far inside 32 bits over its bounding box, which the rasteriser's small path needs.

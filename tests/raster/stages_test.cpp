@@ -190,9 +190,9 @@ namespace {
 
 bool sameRecord(const TriangleSetup& a, const TriangleSetup& b) {
   bool same = a.minX == b.minX && a.minY == b.minY && a.maxX == b.maxX && a.maxY == b.maxY &&
-              a.triangle == b.triangle && a.smallEdges == b.smallEdges;
+              a.triangle == b.triangle && a.smallEdges == b.smallEdges && a.unused == b.unused;
   for (int k = 0; k < 3; ++k) {
-    same &= a.A[k] == b.A[k] && a.B[k] == b.B[k] && a.K[k] == b.K[k];
+    same &= a.A[k] == b.A[k] && a.B[k] == b.B[k] && a.K[k] == b.K[k] && a.idx[k] == b.idx[k];
     same &= std::bit_cast<uint32_t>(a.depth[k]) == std::bit_cast<uint32_t>(b.depth[k]);
     same &= std::bit_cast<uint32_t>(a.invW[k]) == std::bit_cast<uint32_t>(b.invW[k]);
     for (int p = 0; p < 2; ++p)
@@ -298,6 +298,10 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
               REQUIRE(covers);
             }
             REQUIRE(few > 0);
+            // Each record names its triangle's vertices, for the rasteriser's attribute reads.
+            for (uint32_t r = 0; r < wantN; ++r)
+              for (int k = 0; k < 3; ++k)
+                REQUIRE(want[r].idx[k] == d.indices[3 * size_t(want[r].triangle) + k]);
           }
           for (Isa isa : supportedIsas()) {
             CAPTURE(toString(isa), planes, cull, first, count);
