@@ -35,6 +35,30 @@ namespace hn = hwy::HWY_NAMESPACE;
 // through the plain stages.
 inline constexpr size_t kMaxLaneVertices = size_t(1) << 30;
 
+// Streams the record whose 16-byte chunk c is at chunks + c * chunkStride + 16 l (as
+// storeStreamingChunks). On AVX-512, as two 64-byte non-temporal stores, each a whole cache line of
+// the record (aligned to its 128 bytes), rather than eight of 16 bytes.
+HWY_INLINE void streamRecord(const unsigned char* chunks, size_t chunkStride, size_t l,
+                             TriangleSetup& dst) {
+#if HWY_TARGET == HWY_AVX3
+  static_assert(kRecordChunks == 8 && alignof(TriangleSetup) == 64);
+  auto chunk = [&](size_t c) {
+    return _mm_load_si128(reinterpret_cast<const __m128i*>(chunks + c * chunkStride + 16 * l));
+  };
+  __m512i* to = reinterpret_cast<__m512i*>(&dst);
+  for (size_t half = 0; half < 2; ++half) {
+    const size_t c = 4 * half;
+    __m512i v = _mm512_castsi128_si512(chunk(c));
+    v = _mm512_inserti32x4(v, chunk(c + 1), 1);
+    v = _mm512_inserti32x4(v, chunk(c + 2), 2);
+    v = _mm512_inserti32x4(v, chunk(c + 3), 3);
+    _mm512_stream_si512(to + half, v);
+  }
+#else
+  storeStreamingChunks(chunks, chunkStride, l, dst);
+#endif
+}
+
 inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVertices& v,
                                        const Viewport& vp, uint32_t first, uint32_t last,
                                        const TileGrid& grid, ClipOutput& clipped,
@@ -122,7 +146,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
              edges.maxY = static_cast<int16_t>(box[3][l]);
              binTriangleSpanning(edges, n, grid, tx0, tx1, ty0, ty1, bins);
            });
-    storeStreamingChunks(&chunks[0][0], sizeof(chunks[0]), l, out[n]);
+    streamRecord(&chunks[0][0], sizeof(chunks[0]), l, out[n]);
     ++n;
   };
 
