@@ -272,6 +272,7 @@ double timedFrame(const Options& o, Frame&& frame) {
 
 // The core counts the Amdahl projection is given for.
 constexpr int kProjectedCores[] = {1, 2, 4, 8, 16, 32, 64};
+constexpr int kMostCores = kProjectedCores[std::size(kProjectedCores) - 1];
 
 } // namespace
 
@@ -410,10 +411,11 @@ double Amdahl::limitMs() const {
 
 std::string Amdahl::text() const {
   std::string out = fmt::format(
-      "{} ({} triangles, {}, {}x{}), ours on 1 thread ({}), profiled, median of {} frames:\n"
+      "{} ({} triangles, {}, {}x{}), ours on 1 thread ({}, {}-pixel tiles as for {} threads), "
+      "profiled, median of {} frames:\n"
       "  {:<16} {:>6} {:>10} {:>14} {:>13} {:>12}\n",
-      scene, triangles, features, width, height, isa, frames, "stage", "tasks", "serial ms",
-      "tasks' sum ms", "largest ms", "sum/largest");
+      scene, triangles, features, width, height, isa, profiledTileSize, kMostCores, frames, "stage",
+      "tasks", "serial ms", "tasks' sum ms", "largest ms", "sum/largest");
   for (const AmdahlStage& s : stages)
     out += fmt::format("  {:<16} {:>6} {:>10.3f} {:>14.3f} {:>13.3f} {:>12.1f}\n", s.name, s.tasks,
                        s.serialMs, s.taskSumMs, s.taskMaxMs,
@@ -423,10 +425,10 @@ std::string Amdahl::text() const {
     out += fmt::format("  {} {:.3f}", p, projectMs(p));
   out += fmt::format("  (limit {:.3f}: at most {:.1f} x one core)\n", limitMs(),
                      projectMs(1) / limitMs());
-  out +=
-      fmt::format("  measured, unprofiled: 1 thread {:.3f} ms, 2 threads {:.3f} ms ({:.2f} x; "
-                  "the model: {:.2f} x)",
-                  measured1Ms, measured2Ms, measured1Ms / measured2Ms, projectMs(1) / projectMs(2));
+  out += fmt::format("  measured, unprofiled: 1 thread {:.3f} ms, 2 threads {:.3f} ms ({:.2f} x; "
+                     "the model: {:.2f} x; {}- and {}-pixel tiles)",
+                     measured1Ms, measured2Ms, measured1Ms / measured2Ms,
+                     projectMs(1) / projectMs(2), tileSize1, tileSize2);
   return out;
 }
 
@@ -451,6 +453,9 @@ nlohmann::ordered_json Amdahl::json() const {
           {"stages", st},
           {"projected_ms", projected},
           {"limit_ms", limitMs()},
+          {"profiled_tile_size", profiledTileSize},
+          {"tile_size_1_thread", tileSize1},
+          {"tile_size_2_threads", tileSize2},
           {"measured_1_thread_ms", measured1Ms},
           {"measured_2_threads_ms", measured2Ms}};
 }
@@ -461,7 +466,9 @@ Amdahl amdahl(const Group& g, const Options& o) {
   const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
   raster::Framebuffer fb(f.width, f.height);
   const raster::Isa isa = raster::bestIsa();
-  raster::Rasterizer profiled({.isa = isa, .threads = 1, .profile = true});
+  const int profiledTile = raster::autoTileSize(f.width, f.height, kMostCores);
+  raster::Rasterizer profiled(
+      {.isa = isa, .threads = 1, .tileSize = profiledTile, .profile = true});
   raster::Rasterizer one({.isa = isa, .threads = 1});
   raster::Rasterizer two({.isa = isa, .threads = 2});
   const char* names[] = {"vertex", "clip+setup+bin", "rasterise"};
@@ -498,6 +505,9 @@ Amdahl amdahl(const Group& g, const Options& o) {
   a.isa = std::string(raster::toString(isa));
   for (size_t k = 0; k < 3; ++k)
     a.stages.push_back({names[k], tasks[k], median(serial[k]), median(sum[k]), median(largest[k])});
+  a.profiledTileSize = profiledTile;
+  a.tileSize1 = raster::autoTileSize(f.width, f.height, 1);
+  a.tileSize2 = raster::autoTileSize(f.width, f.height, 2);
   a.measured1Ms = median(ms1);
   a.measured2Ms = median(ms2);
   return a;

@@ -126,14 +126,23 @@ struct BusyScope {
 
 } // namespace
 
+int autoTileSize(int width, int height, int threads) {
+  auto tiles = [&](int size) {
+    return int64_t((width + size - 1) / size) * ((height + size - 1) / size);
+  };
+  return tiles(128) >= int64_t(kTilesPerThread) * std::max(threads, 1) ? 128 : 64;
+}
+
 Rasterizer::Rasterizer(RasterOptions options) : options_(options) {
   if (!isaSupported(options.isa))
     throw std::invalid_argument("this CPU does not support ISA " +
                                 std::string(toString(options.isa)));
   if (options.threads < 0 || options.threads > kMaxThreads)
     throw std::invalid_argument("threads must be within [0, " + std::to_string(kMaxThreads) + "]");
-  if (options.tileSize < kBlockSize || options.tileSize > 256 || options.tileSize % kBlockSize != 0)
-    throw std::invalid_argument("tile size must be a multiple of 8 in [8, 256]");
+  if (options.tileSize != 0 && (options.tileSize < kBlockSize || options.tileSize > 256 ||
+                                options.tileSize % kBlockSize != 0))
+    throw std::invalid_argument("tile size must be 0 (chosen per frame) or a multiple of 8 in "
+                                "[8, 256]");
   if (options_.threads == 0)
     options_.threads = tbb::info::default_concurrency();
   impl_ = std::make_unique<Impl>(options_.threads, detail::kernels(options.isa), options.profile);
@@ -173,7 +182,9 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
   stats.isa = options_.isa;
   stats.threads = options_.threads;
   const detail::Viewport vp = detail::makeViewport(fb.width(), fb.height());
-  const detail::TileGrid grid = detail::makeTileGrid(options_.tileSize, fb.width(), fb.height());
+  stats.tileSize = options_.tileSize != 0 ? options_.tileSize
+                                          : autoTileSize(fb.width(), fb.height(), options_.threads);
+  const detail::TileGrid grid = detail::makeTileGrid(stats.tileSize, fb.width(), fb.height());
   Impl& m = *impl_;
   m.arena.execute([&] {
     auto t0 = Clock::now();

@@ -199,11 +199,12 @@ TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile siz
   REQUIRE(ref.stats.clipped > 0);
   for (Isa isa : supportedIsas())
     for (int threads : {1, 2, 3})
-      for (int tile : {8, 64, 128}) {
+      for (int tile : {0, 8, 64, 128}) { // 0: chosen per frame
         INFO(toString(isa) << ", " << threads << " threads, tile " << tile);
         const Render r = render(W, H, draws, {.isa = isa, .threads = threads, .tileSize = tile});
         requireIdentical(ref.fb, r.fb);
         REQUIRE(r.stats.pixelsShaded == ref.stats.pixelsShaded);
+        REQUIRE(r.stats.tileSize == (tile != 0 ? tile : autoTileSize(W, H, threads)));
         // Cleared by the draw, tile by tile, over a framebuffer full of something else.
         Framebuffer dirty(W, H);
         dirty.clear(packRgba8(9, 9, 9, 9), 0.125f);
@@ -246,10 +247,23 @@ TEST_CASE("profiling a frame changes no pixel and counts the tasks the frame has
   }
 }
 
+TEST_CASE("the tile size chosen per frame: 128 pixels while that leaves 16 tiles a thread",
+          "[raster][isa]") {
+  // 1024 x 768: 48 tiles of 128 pixels, 192 of 64.
+  REQUIRE(autoTileSize(1024, 768, 1) == 128);
+  REQUIRE(autoTileSize(1024, 768, 3) == 128);
+  REQUIRE(autoTileSize(1024, 768, 4) == 64);
+  REQUIRE(autoTileSize(1920, 1080, 8) == 128); // 15 x 9 = 135 tiles
+  REQUIRE(autoTileSize(1920, 1080, 9) == 64);
+  REQUIRE(autoTileSize(64, 64, 1) == 64);
+  REQUIRE(autoTileSize(1024, 768, 0) == 128); // as one thread
+}
+
 TEST_CASE("an ISA the CPU lacks, and bad options, are refused", "[raster][isa]") {
   REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = -1}), std::invalid_argument);
-  REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = 1, .tileSize = 12}),
-                    std::invalid_argument);
+  for (int tile : {-8, 4, 12, 264})
+    REQUIRE_THROWS_AS(Rasterizer({.isa = Isa::Scalar, .threads = 1, .tileSize = tile}),
+                      std::invalid_argument);
   REQUIRE(parseIsa("best") == bestIsa());
   REQUIRE(parseIsa("avx2") == Isa::Avx2);
   REQUIRE_FALSE(parseIsa("neon"));

@@ -158,7 +158,12 @@ TEST_CASE("rtb bench --amdahl, tiny: each stage's tasks and the projection to mo
   for (const nlohmann::json& g : j.at("groups")) {
     INFO(g.dump());
     REQUIRE(g.at("stages").size() == 3);
-    CHECK(g.at("stages").at(2).at("tasks").get<size_t>() == 16 * 12); // 64-pixel tiles, 1024x768
+    // Profiled with 64-pixel tiles (as for 64 threads), 1024x768; drawn on 1 and 2 threads with
+    // 128-pixel ones.
+    CHECK(g.at("stages").at(2).at("tasks").get<size_t>() == 16 * 12);
+    CHECK(g.at("profiled_tile_size") == 64);
+    CHECK(g.at("tile_size_1_thread") == 128);
+    CHECK(g.at("tile_size_2_threads") == 128);
     double serialPlusLargest = 0, previous = std::numeric_limits<double>::infinity();
     for (const nlohmann::json& st : g.at("stages"))
       serialPlusLargest += st.at("serial_ms").get<double>() + st.at("task_max_ms").get<double>();

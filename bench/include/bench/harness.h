@@ -106,6 +106,10 @@ struct Amdahl {
   int width = 0, height = 0, frames = 0;
   std::string isa;
   std::vector<AmdahlStage> stages;
+  // The profile's tile size: the one the rasteriser chooses for the most cores projected (64), so
+  // that the rasterise stage has the tasks it would have there; the unprofiled frames' are the
+  // ones it chooses for 1 and 2 threads (raster::autoTileSize).
+  int profiledTileSize = 0, tileSize1 = 0, tileSize2 = 0;
   double measured1Ms = 0, measured2Ms = 0; // unprofiled medians
   double projectMs(double cores) const;
   double limitMs() const; // T(infinity): every stage's serial part and largest task

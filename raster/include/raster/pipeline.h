@@ -29,10 +29,17 @@ struct ClearValues {
 // Most threads a Rasterizer runs (a bound on what a caller may ask for).
 inline constexpr int kMaxThreads = 256;
 
+// The tile size RasterOptions::tileSize = 0 chooses for a target of width x height pixels drawn
+// on `threads` threads: 128 pixels when that still makes at least kTilesPerThread tiles a thread,
+// else 64. Larger tiles cost less (fewer triangles over two tiles, fewer bins), smaller ones
+// share the frame out among more cores (docs/benchmarks.md, the seventh sitting).
+inline constexpr int kTilesPerThread = 16;
+int autoTileSize(int width, int height, int threads);
+
 struct RasterOptions {
   Isa isa = bestIsa();
-  int threads = 0;   // 0: all hardware threads; at most kMaxThreads
-  int tileSize = 64; // pixels, a multiple of 8 in [8, 256]
+  int threads = 0;  // 0: all hardware threads; at most kMaxThreads
+  int tileSize = 0; // pixels, a multiple of 8 in [8, 256]; 0: autoTileSize per frame
   // Times every task of each stage's parallel loop (FrameStats::profile), for the
   // benchmark's projection to more cores (rtb bench --amdahl); off, nothing is timed inside.
   bool profile = false;
@@ -58,6 +65,7 @@ struct StageProfile {
 struct FrameStats {
   Isa isa = Isa::Scalar;
   int threads = 1;
+  int tileSize = 0;          // pixels, the frame's (RasterOptions::tileSize or autoTileSize)
   uint64_t submitted = 0;    // triangles in the draw calls
   uint64_t afterClip = 0;    // triangles out of the clipper (rejected ones gone, clipped
                              // polygons split into triangles)
