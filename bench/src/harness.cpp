@@ -466,14 +466,16 @@ Amdahl amdahl(const Group& g, const Options& o) {
   const std::vector<raster::DrawCall> draws = scene::drawCalls(f);
   raster::Framebuffer fb(f.width, f.height);
   const raster::Isa isa = raster::bestIsa();
-  const int profiledTile = raster::autoTileSize(f.width, f.height, kMostCores);
-  raster::Rasterizer profiled(
-      {.isa = isa, .threads = 1, .tileSize = profiledTile, .profile = true});
+  raster::Rasterizer profiled({.isa = isa,
+                               .threads = 1,
+                               .tileSize = raster::autoTileSize(f.width, f.height, kMostCores),
+                               .profile = true});
   raster::Rasterizer one({.isa = isa, .threads = 1});
   raster::Rasterizer two({.isa = isa, .threads = 2});
   const char* names[] = {"vertex", "clip+setup+bin", "rasterise"};
   std::vector<double> serial[3], sum[3], largest[3], ms1, ms2;
   size_t tasks[3] = {};
+  Amdahl a;
   // Rounds, as run(): each configuration one frame per round.
   for (int round = 0; round < o.warmup + o.frames; ++round) {
     const bool timed = round >= o.warmup;
@@ -482,20 +484,23 @@ Amdahl amdahl(const Group& g, const Options& o) {
       const double ms = timedFrame(o, [&] { st = r->draw(fb, draws, raster::ClearValues{}); });
       if (!timed)
         continue;
-      if (r == &one)
+      if (r == &one) {
         ms1.push_back(ms);
-      else if (r == &two)
+        a.tileSize1 = st.tileSize;
+      } else if (r == &two) {
         ms2.push_back(ms);
-      else
+        a.tileSize2 = st.tileSize;
+      } else {
+        a.profiledTileSize = st.tileSize;
         for (size_t k = 0; k < 3; ++k) {
           serial[k].push_back(st.profile[k].serialMs);
           sum[k].push_back(st.profile[k].taskSumMs);
           largest[k].push_back(st.profile[k].taskMaxMs);
           tasks[k] = st.profile[k].tasks;
         }
+      }
     }
   }
-  Amdahl a;
   a.scene = g.scene;
   a.features = g.features;
   a.triangles = f.primitives();
@@ -505,9 +510,6 @@ Amdahl amdahl(const Group& g, const Options& o) {
   a.isa = std::string(raster::toString(isa));
   for (size_t k = 0; k < 3; ++k)
     a.stages.push_back({names[k], tasks[k], median(serial[k]), median(sum[k]), median(largest[k])});
-  a.profiledTileSize = profiledTile;
-  a.tileSize1 = raster::autoTileSize(f.width, f.height, 1);
-  a.tileSize2 = raster::autoTileSize(f.width, f.height, 2);
   a.measured1Ms = median(ms1);
   a.measured2Ms = median(ms2);
   return a;

@@ -223,8 +223,9 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
 
 // The set-up records ahead in the bin whose cache lines are asked for early: the record (setup
 // streamed it to memory; both its lines), and the normals of its vertices (whose indices the
-// record holds, read from one prefetched before). A frame of a million triangles draws 5 % faster
-// for the normals (the headline's vertices stay in cache; docs/benchmarks.md).
+// record holds, read from one prefetched before). A frame of a million triangles drew 5 % faster
+// for the normals' prefetch and the indices' it then needed (the headline's vertices stay in cache;
+// docs/benchmarks.md).
 inline constexpr size_t kRecordsAhead = 8, kNormalsAhead = 2;
 inline constexpr size_t kCacheLine = 64;
 

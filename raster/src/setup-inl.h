@@ -233,10 +233,9 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           hn::Store(boxI[k], di, box[k]);
         // Window depth and 1 / w of each corner.
         auto zw = [&](VI vi, int k) {
-          return hn::GatherIndex(
-              dd, zwBase,
-              hn::Add(hn::Add(hn::ShiftLeft<1>(hn::PromoteTo(dl, vi)), hn::PromoteTo(dl, vi)),
-                      hn::Set(dl, k)));
+          const VL i = hn::PromoteTo(dl, vi);
+          return hn::GatherIndex(dd, zwBase,
+                                 hn::Add(hn::Add(hn::ShiftLeft<1>(i), i), hn::Set(dl, k)));
         };
         const VD z0 = zw(v0, 0), w0 = zw(v0, 1);
         VD z1 = zw(v1, 0), w1 = zw(v1, 1), z2 = zw(v2, 0), w2 = zw(v2, 1);
@@ -261,7 +260,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         VI edgeAI[3], edgeBI[3];
         VL edgeKI[3];
         const VD smallEdge = hn::Set(dd, kSmallEdge);
-        const VD toInt64 = hn::Set(dd, 6755399441055744.0); // 1.5 * 2^52
+        const VD toInt64 = hn::Set(dd, kRoundShift);
         MD shortEdges = hn::Eq(zero, zero);
         for (int e = 0; e < 3; ++e) {
           const VD xa = xs[e], ya = ys[e], xb = xs[(e + 1) % 3], yb = ys[(e + 1) % 3];
@@ -276,9 +275,9 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           ek[e] = hn::Floor(hn::Mul(k, toPixels));
           edgeAI[e] = hn::DemoteTo(di, a);
           edgeBI[e] = hn::DemoteTo(di, b);
-          // ek is an integer below 2^41 in magnitude: added to 1.5 * 2^52 it is the low bits of
-          // the sum, exactly (a cheaper conversion than ConvertTo's, whose fix-up for values beyond
-          // int64 is never needed).
+          // ek is an integer below 2^41 in magnitude, so the low bits of ek + kRoundShift are ek,
+          // exactly (a cheaper conversion than ConvertTo's, whose fix-up for values beyond int64 is
+          // never needed).
           edgeKI[e] = hn::Sub(hn::BitCast(dl, hn::Add(ek[e], toInt64)), hn::BitCast(dl, toInt64));
           shortEdges = hn::And(
               shortEdges, hn::And(hn::Lt(hn::Abs(a), smallEdge), hn::Lt(hn::Abs(b), smallEdge)));

@@ -44,6 +44,10 @@ inline constexpr float kMinW = 1.0f / (1 << 30);
 // within +-(kMaxTargetSize + kGuardPixels) < 2^15 pixels = 2^23 sub-pixels (raster.md).
 inline constexpr int kGuardPixels = 8192;
 inline constexpr int kSubPixelBits = 8;
+// 1.5 * 2^52: a double integer x with |x| < 2^51 added to it is exactly the sum's low mantissa
+// bits, and (x + kRoundShift) - kRoundShift rounds any |x| <= 2^51 to the nearest integer, ties to
+// even (the snap to sub-pixels, and setup's conversion of its edge offsets to int64).
+inline constexpr double kRoundShift = 6755399441055744.0;
 inline constexpr int kSubPixels = 1 << kSubPixelBits;
 
 // A vertex after the perspective divide and the viewport transform: window position
@@ -57,7 +61,7 @@ struct WindowVertex {
 
 // A vertex's window position, depth and 1 / w, together: setup reads all three for a triangle it
 // keeps, from one record rather than two arrays (a million triangles, whose vertices do not stay in
-// cache, drew 2-3 % faster so; docs/benchmarks.md, the seventh sitting).
+// cache, drew 1.7 % faster so, 2.7 % culled; docs/benchmarks.md, the seventh sitting).
 struct ProjectedVertex {
   glm::i32vec2 XY; // sub-pixels, |X|, |Y| <= 2^23
   double z;        // window depth

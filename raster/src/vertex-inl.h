@@ -59,7 +59,7 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   // snap of vertex.cpp: clamp to +-2^23 sub-pixels, round to nearest even by 1.5 * 2^52.
   auto snap = [&](VD v) {
     const VD c = hn::Min(hn::Max(v, hn::Set(dd, -8388608.0)), hn::Set(dd, 8388608.0));
-    const VD shift = hn::Set(dd, 6755399441055744.0);
+    const VD shift = hn::Set(dd, kRoundShift);
     return hn::DemoteTo(di, hn::Sub(hn::Add(c, shift), shift));
   };
 

@@ -25,9 +25,8 @@ namespace {
 // the fraction out of the mantissa. Exact for |v| <= 2^23, which the clamp ensures.
 int32_t snap(double v) {
   constexpr double kLimit = 8388608.0; // 2^23 sub-pixels: the guard band's bound (raster.md)
-  constexpr double kShift = 6755399441055744.0; // 1.5 * 2^52
   const double c = std::clamp(v, -kLimit, kLimit);
-  return static_cast<int32_t>((c + kShift) - kShift);
+  return static_cast<int32_t>((c + kRoundShift) - kRoundShift);
 }
 
 } // namespace
