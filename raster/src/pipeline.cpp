@@ -16,6 +16,7 @@
 
 #include <raster/pipeline.h>
 
+#include "affine.h"
 #include "stages.h"
 
 namespace raster {
@@ -231,7 +232,7 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
   // One parallel loop over the chunks of every draw.
   std::vector<double> taskMs(profile ? vchunks.size() : 0);
   const auto l0 = Clock::now();
-  tbb::parallel_for(size_t(0), vchunks.size(), [&](size_t c) {
+  detail::forEachAffine(vchunks.size(), arena.max_concurrency(), [&](size_t c) {
     task(taskMs, c, [&] {
       const VertexChunk& ch = vchunks[c];
       kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
@@ -268,23 +269,19 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   std::vector<ClipSetupCounts> chunkCounts(nChunks);
   std::vector<double> taskMs(profile ? nChunks : 0);
   const auto l0 = Clock::now();
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, nChunks, 1),
-      [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t c = range.begin(); c != range.end(); ++c)
-          task(taskMs, c, [&] {
-            const Chunk& ch = chunks[c];
-            ClipOutput& part = clipParts[c];
-            part.clear();
-            part.draw = ch.draw;
-            ChunkBins& b = bins[c];
-            b.pairs.clear();
-            kernel.clipSetupTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last,
-                                      grid, part, setupParts[c], b, chunkCounts[c]);
-            b.sortByTile(tiles);
-          });
-      },
-      tbb::simple_partitioner());
+  detail::forEachAffine(nChunks, arena.max_concurrency(), [&](size_t c) {
+    task(taskMs, c, [&] {
+      const Chunk& ch = chunks[c];
+      ClipOutput& part = clipParts[c];
+      part.clear();
+      part.draw = ch.draw;
+      ChunkBins& b = bins[c];
+      b.pairs.clear();
+      kernel.clipSetupTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, grid,
+                                part, setupParts[c], b, chunkCounts[c]);
+      b.sortByTile(tiles);
+    });
+  });
   if (profile)
     summarise(stats.profile[1], taskMs, msSince(l0));
   uint64_t culled = 0;

@@ -4,6 +4,7 @@
 // order, the outcodes, the user planes' distances and, for vertices inside every plane, the
 // clipper's own toWindow, bit for bit, on every target the CPU has, for every length of the last
 // partial group.
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -12,7 +13,9 @@
 #include <vector>
 
 #include <catch2/catch.hpp>
+#include <tbb/task_arena.h>
 
+#include "../../raster/src/affine.h"
 #include "../../raster/src/stages.h"
 
 using namespace raster;
@@ -135,6 +138,29 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
         }
       }
   }
+}
+
+TEST_CASE("the affine parallel loop runs every item exactly once, whatever the threads",
+          "[raster]") {
+  for (int arenaThreads : {1, 2, 3, 8})
+    for (int threads : {0, 1, 2, 3, 8, 16})
+      for (size_t n : {0, 1, 2, 7, 64, 1000}) {
+        CAPTURE(arenaThreads, threads, n);
+        std::vector<std::atomic<int>> runs(n);
+        // Uneven items, heavier towards the end of the range, so that threads steal.
+        tbb::task_arena(arenaThreads).execute([&] {
+          forEachAffine(n, threads, [&](size_t i) {
+            volatile double x = 0;
+            for (size_t k = 0; k < 20 * i; ++k)
+              x = x + 1.0;
+            runs[i].fetch_add(1);
+          });
+        });
+        bool once = true;
+        for (const auto& r : runs)
+          once = once && r.load() == 1;
+        CHECK(once);
+      }
 }
 
 TEST_CASE("a pixel's tile by the grid's reciprocal equals the division for every tile size",
