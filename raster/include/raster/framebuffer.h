@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 namespace raster {
@@ -28,6 +29,24 @@ inline constexpr int kBlockPixels = kBlockSize * kBlockSize;
 inline constexpr uint32_t packRgba8(uint32_t r, uint32_t g, uint32_t b, uint32_t a) {
   return r | (g << 8) | (b << 16) | (a << 24);
 }
+
+// Storage aligned to a cache line (64 bytes), for the pixel arrays: each block's 256 bytes of
+// colour, depth or ids then fill four whole lines, a vector of 16 pixels is one line, and no line
+// holds pixels of two blocks, which two tiles drawn on two threads at once could both write.
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, size_t) noexcept { ::operator delete(p, kAlignment); }
+  template <class U>
+  bool operator==(const CacheLineAllocator<U>&) const noexcept {
+    return true;
+  }
+};
 
 class Framebuffer {
 public:
@@ -64,9 +83,9 @@ public:
 
 private:
   int width_, height_, blocksX_, blocksY_;
-  std::vector<uint32_t> color_;
-  std::vector<float> depth_;
-  std::vector<uint32_t> prim_;
+  std::vector<uint32_t, CacheLineAllocator<uint32_t>> color_;
+  std::vector<float, CacheLineAllocator<float>> depth_;
+  std::vector<uint32_t, CacheLineAllocator<uint32_t>> prim_;
 };
 
 } // namespace raster
