@@ -10,6 +10,7 @@ add_library(raster
   src/vertex.cpp
   src/clip.cpp
   src/setup.cpp
+  src/affine.cpp
   src/bin.cpp
   src/kernels.cpp # rasterize-inl.h, depth-inl.h, shade-inl.h per SIMD target
   src/resolve.cpp

@@ -1,5 +1,5 @@
-// A parallel loop whose items stay on the same thread from frame to frame (pipeline.cpp's
-// vertex and setup stages).
+// A parallel loop whose items stay on the same thread from frame to frame (the stages of
+// pipeline.cpp).
 #pragma once
 
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -15,33 +16,53 @@
 
 namespace raster::detail {
 
-// Runs body(i) for every i in [0, n) (n below 2^32), each exactly once, on the threads of the
-// current task arena, `threads` of them at most (body(i) on the calling thread, in order, for one).
-// The range is cut into one contiguous share per thread; the thread in the arena's slot s works
-// through share s from its front, and a thread whose share is done takes the others' remaining
-// items from their far ends, one at a time. Frame after frame, then, a thread transforms the same
-// vertices and sets up the same triangles, mostly those whose vertices it transformed itself,
-// with their data in its own cache, while the load still balances. With the items handed out by
-// TBB's own stealing, which thread ran which changed from frame to frame: on the paper's scene at
-// 2 threads the vertex stage's tasks took 37 % longer in all than on one thread, and setup's 12 %
-// (docs/benchmarks.md, the eighth sitting). Which thread runs an item never changes what it
-// computes: each item writes only its own part of the output.
+// A stage's items shared out between threads: share s is items[start[s]] .. items[start[s + 1]
+// - 1], in the order its thread takes them (start has one entry more than there are shares).
+struct Shares {
+  std::vector<uint32_t> items;
+  std::vector<size_t> start;
+  size_t count() const { return start.size() - 1; }
+};
+
+// Items 0 .. n - 1 (n below 2^32) cut into min(threads, n) contiguous shares of (nearly) equal
+// counts, at least one.
+Shares evenShares(size_t n, int threads);
+
+// Items 0 .. n - 1 cut into min(threads, n) contiguous shares of (nearly) equal load (item i's
+// load[i]), each then ordered with its items of more than 1 / kHeavyShare of the share's load
+// first, each part in the items' own order: the share's thread starts on its heavy items, and
+// the others, taking from the far end, take light ones. Not wholly by load: sorted so, a million
+// triangles drew 2 % slower, their tiles no longer drawn next to the tiles they share vertices
+// with (docs/benchmarks.md, the eighth sitting).
+inline constexpr uint64_t kHeavyShare = 16;
+Shares loadShares(std::span<const uint64_t> load, int threads);
+
+// Runs body(item) for every item of the shares, each exactly once, on the threads of the current
+// task arena (on the calling thread, in order, for one share). The thread in the arena's slot s
+// works through share s from its front, and a thread whose share is done takes the others'
+// remaining items from their far ends, one at a time. Frame after frame, then, a thread
+// transforms the same vertices, sets up the same triangles (mostly those whose vertices it
+// transformed) and draws the same tiles, with their data in its own cache, while the load still
+// balances. With the items handed out by TBB's own stealing, which thread ran which changed from
+// frame to frame: on the paper's scene at 2 threads the vertex stage's tasks took 37 % longer in
+// all than on one thread, and setup's 12 % (docs/benchmarks.md, the eighth sitting). Which thread
+// runs an item never changes what it computes: each item writes only its own part of the output.
 template <class Body>
-void forEachAffine(size_t n, int threads, Body&& body) {
-  assert(n <= 0xFFFFFFFFu);
-  const size_t shares = std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), n);
-  if (shares <= 1) {
-    for (size_t i = 0; i < n; ++i)
-      body(i);
+void forEachAffine(const Shares& shares, Body&& body) {
+  const size_t k = shares.count();
+  if (k <= 1) {
+    for (uint32_t item : shares.items)
+      body(size_t(item));
     return;
   }
-  // Share s's items not yet taken, [front, back), as back << 32 | front.
+  // Share s's items not yet taken, places [front, back) of shares.items, as back << 32 | front.
+  assert(shares.items.size() <= 0xFFFFFFFFu);
   auto pack = [](uint64_t front, uint64_t back) { return back << 32 | front; };
-  std::vector<std::atomic<uint64_t>> left(shares);
-  for (size_t s = 0; s < shares; ++s)
-    left[s].store(pack(s * n / shares, (s + 1) * n / shares), std::memory_order_relaxed);
+  std::vector<std::atomic<uint64_t>> left(k);
+  for (size_t s = 0; s < k; ++s)
+    left[s].store(pack(shares.start[s], shares.start[s + 1]), std::memory_order_relaxed);
   // Takes share s's first (fromFront) or last item not yet taken, if it has one.
-  auto take = [&](size_t s, bool fromFront, size_t& i) {
+  auto take = [&](size_t s, bool fromFront, size_t& item) {
     uint64_t v = left[s].load(std::memory_order_relaxed);
     for (;;) {
       const uint64_t front = v & 0xFFFFFFFFu, back = v >> 32;
@@ -49,22 +70,22 @@ void forEachAffine(size_t n, int threads, Body&& body) {
         return false;
       const uint64_t next = fromFront ? pack(front + 1, back) : pack(front, back - 1);
       if (left[s].compare_exchange_weak(v, next, std::memory_order_relaxed)) {
-        i = static_cast<size_t>(fromFront ? front : back - 1);
+        item = shares.items[fromFront ? front : back - 1];
         return true;
       }
     }
   };
   tbb::parallel_for(
-      size_t(0), shares,
+      size_t(0), k,
       [&](size_t) {
         const int slot = tbb::this_task_arena::current_thread_index();
-        const size_t own = static_cast<size_t>(std::max(slot, 0)) % shares;
-        size_t i = 0;
-        while (take(own, true, i))
-          body(i);
-        for (size_t k = 1; k < shares; ++k)
-          while (take((own + k) % shares, false, i))
-            body(i);
+        const size_t own = static_cast<size_t>(std::max(slot, 0)) % k;
+        size_t item = 0;
+        while (take(own, true, item))
+          body(item);
+        for (size_t j = 1; j < k; ++j)
+          while (take((own + j) % k, false, item))
+            body(item);
       },
       tbb::static_partitioner());
 }

@@ -29,6 +29,9 @@ double msSince(Clock::time_point t0) {
 
 constexpr uint32_t kTrianglesPerChunk = 4096;
 constexpr size_t kVerticesPerChunk = 4096;
+// A tile's clear, as a load beside the records binned to it: about what drawing that many
+// records of small triangles costs (a few microseconds).
+constexpr uint64_t kClearLoad = 64;
 // Clears the n pixels of the internal arrays from `first` on.
 void fillPixels(Framebuffer& fb, size_t first, size_t n, const ClearValues& clear) {
   std::fill_n(fb.colorData() + first, n, clear.rgba);
@@ -232,7 +235,7 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
   // One parallel loop over the chunks of every draw.
   std::vector<double> taskMs(profile ? vchunks.size() : 0);
   const auto l0 = Clock::now();
-  detail::forEachAffine(vchunks.size(), arena.max_concurrency(), [&](size_t c) {
+  detail::forEachAffine(detail::evenShares(vchunks.size(), arena.max_concurrency()), [&](size_t c) {
     task(taskMs, c, [&] {
       const VertexChunk& ch = vchunks[c];
       kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
@@ -269,7 +272,7 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   std::vector<ClipSetupCounts> chunkCounts(nChunks);
   std::vector<double> taskMs(profile ? nChunks : 0);
   const auto l0 = Clock::now();
-  detail::forEachAffine(nChunks, arena.max_concurrency(), [&](size_t c) {
+  detail::forEachAffine(detail::evenShares(nChunks, arena.max_concurrency()), [&](size_t c) {
     task(taskMs, c, [&] {
       const Chunk& ch = chunks[c];
       ClipOutput& part = clipParts[c];
@@ -305,14 +308,20 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   }
   std::vector<double> taskMs(profile ? tiles : 0);
   const auto l0 = Clock::now();
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, tiles, 1),
-      [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t tile = range.begin(); tile != range.end(); ++tile)
-          task(taskMs, tile,
-               [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
-      },
-      tbb::simple_partitioner());
+  // The tiles shared out by their loads (the records binned to them, and a clear's worth more),
+  // each thread's dense tiles first: the stage then ends on light tiles, which the threads share
+  // out as they come free, not on one thread still drawing a dense one. On the paper's scene
+  // four tiles of 128 pixels hold almost all of the mummy, 0.4 to 0.7 ms each on one core; taken
+  // in the tiles' order, one thread finished the stage about 0.06 ms after the other at 2
+  // threads (docs/benchmarks.md, the eighth sitting).
+  std::vector<uint64_t> load(tiles, kClearLoad);
+  for (size_t c = 0; c < activeChunks; ++c)
+    for (size_t t = 0; t < tiles; ++t)
+      load[t] += bins[c].first[t + 1] - bins[c].first[t];
+  detail::forEachAffine(detail::loadShares(load, arena.max_concurrency()), [&](size_t tile) {
+    task(taskMs, tile,
+         [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
+  });
   if (profile)
     summarise(stats.profile[2], taskMs, msSince(l0));
   for (uint64_t w : written)

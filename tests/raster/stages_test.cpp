@@ -4,6 +4,7 @@
 // order, the outcodes, the user planes' distances and, for vertices inside every plane, the
 // clipper's own toWindow, bit for bit, on every target the CPU has, for every length of the last
 // partial group.
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -142,25 +143,64 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
 
 TEST_CASE("the affine parallel loop runs every item exactly once, whatever the threads",
           "[raster]") {
+  std::mt19937 rng(7);
   for (int arenaThreads : {1, 2, 3, 8})
     for (int threads : {0, 1, 2, 3, 8, 16})
-      for (size_t n : {0, 1, 2, 7, 64, 1000}) {
-        CAPTURE(arenaThreads, threads, n);
-        std::vector<std::atomic<int>> runs(n);
-        // Uneven items, heavier towards the end of the range, so that threads steal.
-        tbb::task_arena(arenaThreads).execute([&] {
-          forEachAffine(n, threads, [&](size_t i) {
-            volatile double x = 0;
-            for (size_t k = 0; k < 20 * i; ++k)
-              x = x + 1.0;
-            runs[i].fetch_add(1);
+      for (size_t n : {0, 1, 2, 7, 64, 1000})
+        for (bool byLoad : {false, true}) {
+          CAPTURE(arenaThreads, threads, n, byLoad);
+          std::vector<uint64_t> load(n);
+          for (auto& l : load)
+            l = rng() % 4 == 0 ? rng() % 1000 : rng() % 10;
+          const Shares shares = byLoad ? loadShares(load, threads) : evenShares(n, threads);
+          REQUIRE(shares.count() == std::max<size_t>(1, std::min<size_t>(std::max(threads, 1), n)));
+          REQUIRE(shares.items.size() == n);
+          // Each share a contiguous run of the items (in some order), the shares in order.
+          for (size_t s = 0; s < shares.count(); ++s) {
+            std::vector<uint32_t> own(shares.items.begin() + shares.start[s],
+                                      shares.items.begin() + shares.start[s + 1]);
+            std::sort(own.begin(), own.end());
+            for (size_t k = 0; k < own.size(); ++k)
+              REQUIRE(own[k] == shares.start[s] + k);
+          }
+          std::vector<std::atomic<int>> runs(n);
+          // Uneven items, so that threads steal.
+          tbb::task_arena(arenaThreads).execute([&] {
+            forEachAffine(shares, [&](size_t i) {
+              volatile double x = 0;
+              for (size_t k = 0; k < 20 * load[i]; ++k)
+                x = x + 1.0;
+              runs[i].fetch_add(1);
+            });
           });
-        });
-        bool once = true;
-        for (const auto& r : runs)
-          once = once && r.load() == 1;
-        CHECK(once);
-      }
+          bool once = true;
+          for (const auto& r : runs)
+            once = once && r.load() == 1;
+          CHECK(once);
+        }
+}
+
+TEST_CASE("shares by load: contiguous, of about equal load, each with its heavy items first",
+          "[raster]") {
+  // Loads as the paper's scene's tiles: light, then four dense ones in two pairs.
+  std::vector<uint64_t> load(48, 64);
+  load[19] = 9090;
+  load[20] = 14889;
+  load[27] = 11106;
+  load[28] = 11564;
+  const Shares two = loadShares(load, 2);
+  REQUIRE(two.count() == 2);
+  CHECK(two.start[1] == 21); // 0 .. 20 hold 25,195 of 49,465; tile 21's middle is past half
+  // The dense tiles first in each share, then the others in their order.
+  CHECK(two.items[0] == 19);
+  CHECK(two.items[1] == 20);
+  CHECK(two.items[2] == 0);
+  CHECK(two.items[21] == 27);
+  CHECK(two.items[22] == 28);
+  CHECK(two.items[23] == 21);
+  // No load at all: shares by count.
+  const Shares none = loadShares(std::vector<uint64_t>(10, 0), 3);
+  CHECK(none.start == std::vector<size_t>{0, 3, 6, 10});
 }
 
 TEST_CASE("a pixel's tile by the grid's reciprocal equals the division for every tile size",

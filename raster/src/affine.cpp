@@ -1,0 +1,57 @@
+// Shares for forEachAffine (affine.h).
+#include "affine.h"
+
+#include <numeric>
+
+namespace raster::detail {
+
+namespace {
+
+size_t shareCount(size_t n, int threads) {
+  return std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), n));
+}
+
+} // namespace
+
+Shares evenShares(size_t n, int threads) {
+  const size_t k = shareCount(n, threads);
+  Shares sh;
+  sh.items.resize(n);
+  std::iota(sh.items.begin(), sh.items.end(), 0u);
+  for (size_t s = 0; s <= k; ++s)
+    sh.start.push_back(s * n / k);
+  return sh;
+}
+
+Shares loadShares(std::span<const uint64_t> load, int threads) {
+  const size_t n = load.size();
+  const uint64_t total = std::accumulate(load.begin(), load.end(), uint64_t(0));
+  if (total == 0)
+    return evenShares(n, threads);
+  const size_t k = shareCount(n, threads);
+  Shares sh = evenShares(n, 1);
+  // Share s starts at the first item whose middle is past s / k of the load: 2 (load before it)
+  // + its load > 2 s total / k.
+  sh.start.assign(1, 0);
+  uint64_t before = 0;
+  size_t s = 1;
+  for (size_t i = 0; i < n; ++i) {
+    for (; s < k && (2 * before + load[i]) * k > 2 * s * total; ++s)
+      sh.start.push_back(i);
+    before += load[i];
+  }
+  for (; s <= k; ++s)
+    sh.start.push_back(n);
+  for (size_t j = 0; j < k; ++j) {
+    const auto first = sh.items.begin() + static_cast<std::ptrdiff_t>(sh.start[j]);
+    const auto last = sh.items.begin() + static_cast<std::ptrdiff_t>(sh.start[j + 1]);
+    uint64_t shareLoad = 0;
+    for (auto it = first; it != last; ++it)
+      shareLoad += load[*it];
+    std::stable_partition(first, last,
+                          [&](uint32_t i) { return load[i] * kHeavyShare > shareLoad; });
+  }
+  return sh;
+}
+
+} // namespace raster::detail
