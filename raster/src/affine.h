@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 namespace raster::detail {
 
@@ -55,21 +56,28 @@ void forEachAffine(const Shares& shares, Body&& body) {
       body(size_t(item));
     return;
   }
-  // Share s's items not yet taken, places [front, back) of shares.items, as back << 32 | front.
+  // Share s's items not yet taken, places [front, back) of shares.items, as back << 32 | front;
+  // each share's on its own cache line, which its thread alone writes until the shares run out.
   assert(shares.items.size() <= 0xFFFFFFFFu);
   auto pack = [](uint64_t front, uint64_t back) { return back << 32 | front; };
-  std::vector<std::atomic<uint64_t>> left(k);
+  struct alignas(64) Left {
+    std::atomic<uint64_t> places;
+  };
+  std::vector<Left> left(k);
   for (size_t s = 0; s < k; ++s)
-    left[s].store(pack(shares.start[s], shares.start[s + 1]), std::memory_order_relaxed);
-  // Takes share s's first (fromFront) or last item not yet taken, if it has one.
+    left[s].places.store(pack(shares.start[s], shares.start[s + 1]), std::memory_order_relaxed);
+  // Takes share s's first (fromFront) or last item not yet taken, if it has one and the stage
+  // has not been cancelled (an item threw: TBB passes the exception on once every task is done).
   auto take = [&](size_t s, bool fromFront, size_t& item) {
-    uint64_t v = left[s].load(std::memory_order_relaxed);
+    if (tbb::is_current_task_group_canceling())
+      return false;
+    uint64_t v = left[s].places.load(std::memory_order_relaxed);
     for (;;) {
       const uint64_t front = v & 0xFFFFFFFFu, back = v >> 32;
       if (front >= back)
         return false;
       const uint64_t next = fromFront ? pack(front + 1, back) : pack(front, back - 1);
-      if (left[s].compare_exchange_weak(v, next, std::memory_order_relaxed)) {
+      if (left[s].places.compare_exchange_weak(v, next, std::memory_order_relaxed)) {
         item = shares.items[fromFront ? front : back - 1];
         return true;
       }

@@ -312,8 +312,8 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   // each thread's dense tiles first: the stage then ends on light tiles, which the threads share
   // out as they come free, not on one thread still drawing a dense one. On the paper's scene
   // four tiles of 128 pixels hold almost all of the mummy, 0.4 to 0.7 ms each on one core; taken
-  // in the tiles' order, one thread finished the stage about 0.06 ms after the other at 2
-  // threads (docs/benchmarks.md, the eighth sitting).
+  // in the tiles' order, one thread finished the stage 35 to 90 us after the other at 2 threads
+  // (docs/benchmarks.md, the eighth sitting).
   std::vector<uint64_t> load(tiles, kClearLoad);
   for (size_t c = 0; c < activeChunks; ++c)
     for (size_t t = 0; t < tiles; ++t)

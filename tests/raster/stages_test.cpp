@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -178,6 +179,31 @@ TEST_CASE("the affine parallel loop runs every item exactly once, whatever the t
             once = once && r.load() == 1;
           CHECK(once);
         }
+}
+
+TEST_CASE("the affine parallel loop passes on an item's exception and stops taking items",
+          "[raster]") {
+  for (int threads : {1, 2, 4}) {
+    CAPTURE(threads);
+    std::atomic<int> ran{0};
+    auto loop = [&] {
+      tbb::task_arena(threads).execute([&] {
+        forEachAffine(evenShares(1000, threads), [&](size_t i) {
+          ran.fetch_add(1);
+          if (i == 3)
+            throw std::runtime_error("item 3");
+          volatile double x = 0; // a few microseconds an item: far longer than the throw
+          for (int k = 0; k < 5000; ++k)
+            x = x + 1.0;
+        });
+      });
+    };
+    REQUIRE_THROWS_WITH(loop(), "item 3");
+    // On one thread the items run in order, so nothing after the failing one runs.
+    if (threads == 1)
+      CHECK(ran.load() == 4);
+    CHECK(ran.load() < 1000);
+  }
 }
 
 TEST_CASE("shares by load: contiguous, of about equal load, each with its heavy items first",
