@@ -117,8 +117,15 @@ void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const View
     n = m;
   }
   WindowVertex wv[3 + kAllPlanes];
-  for (int k = 0; k < n; ++k)
-    wv[k] = toWindow(glm::vec4(pool[in[k]].clip), vp);
+  for (int k = 0; k < n; ++k) {
+    const int p = in[k];
+    if (p < 3 && v.outcodes[idx[p]] == 0) { // a corner inside every plane: the vertex stage's
+      const ProjectedVertex& pv = v.projected[idx[p]]; // toWindow, the same bit for bit
+      wv[k] = {pv.XY, pv.z, pv.invW};
+    } else {
+      wv[k] = toWindow(glm::vec4(pool[p].clip), vp);
+    }
+  }
   for (int k = 1; k + 1 < n; ++k) { // fan
     out.refs.push_back({t, static_cast<uint32_t>(out.clipped.size())});
     ClippedTriangle& r = out.clipped.emplace_back();
