@@ -87,8 +87,7 @@ void clipTriangle(const DrawCall& draw, const TransformedVertices& v, const View
   uint8_t* in = bufA;
   uint8_t* next = bufB;
   int n = 3, pooled = 3;
-  const int nUser =
-      static_cast<int>(std::bit_width(draw.clipPlaneMask & ((1u << kMaxClipPlanes) - 1)));
+  const int nUser = userPlaneCount(draw.clipPlaneMask);
   for (int k = 0; k < 3; ++k) {
     pool[k].clip = glm::dvec4(v.clip[idx[k]]);
     pool[k].bary = glm::dvec3(kCornerBary[k]);

@@ -223,9 +223,9 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     TransformedVertices& tv = vertices[di];
     const size_t n = d.positions.size();
     tv.clip.resize(n);
-    // Distances only where the draw has user planes (else the vector stays empty); every
-    // one is written by transformVertices.
-    tv.planeDistances.resize(d.clipPlaneMask ? n * kMaxClipPlanes : 0);
+    // Distances only for the planes up to the draw's last enabled one (none without user
+    // planes); every one is written by transformVertices.
+    tv.planeDistances.resize(n * static_cast<size_t>(userPlaneCount(d.clipPlaneMask)));
     tv.outcodes.resize(n);
     tv.projected.resize(n);
     for (size_t f = 0; f < n; f += kVerticesPerChunk)

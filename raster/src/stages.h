@@ -4,6 +4,7 @@
 // resolve.cpp; pipeline.cpp runs them.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -69,11 +70,18 @@ struct ProjectedVertex {
 };
 static_assert(sizeof(ProjectedVertex) == 24 && offsetof(ProjectedVertex, z) == 8);
 
+// The user planes whose distances the vertex stage keeps, and the clipper reads: those up to the
+// draw's last enabled one (a disabled plane among them has distance 0).
+inline int userPlaneCount(uint32_t clipPlaneMask) {
+  return std::bit_width(clipPlaneMask & ((1u << kMaxClipPlanes) - 1));
+}
+
 // vertex: per draw, clip-space positions, user-plane distances, outcodes, and the
 // window vertices of those inside every plane.
 struct TransformedVertices {
   std::vector<glm::vec4> clip;
-  // Plane-major: plane i of vertex v at i * (vertex count) + v; empty without user planes.
+  // Plane-major: plane i of vertex v at i * (vertex count) + v, for the userPlaneCount planes;
+  // empty without user planes.
   std::vector<float> planeDistances;
   // Apart from the rest: the trivial tests read only the outcodes.
   std::vector<uint32_t> outcodes;         // bit set: outside that plane

@@ -45,6 +45,8 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   for (int i = 0; i < kMaxClipPlanes; ++i)
     planes[i] = glm::vec4(draw.clipPlanes[i] * draw.eyeFromObject);
   const size_t stride = draw.positions.size(); // planeDistances is plane-major
+  // The planes up to the last enabled one (stages.h); a disabled one among them is 0.
+  const int nUser = userPlaneCount(draw.clipPlaneMask);
 
   // c = m[0] x + m[1] y + m[2] z + m[3], component by component, in glm's order.
   auto row = [&](int r, VF x, VF y, VF z) {
@@ -82,7 +84,7 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     // drawn: no intersection with it would be finite.
     auto finite = hn::And(hn::And(hn::IsFinite(cx), hn::IsFinite(cy)),
                           hn::And(hn::IsFinite(cz), hn::IsFinite(cw)));
-    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i) {
+    for (int i = 0; i < nUser; ++i) {
       if (!(draw.clipPlaneMask & (1u << i))) {
         hn::StoreU(hn::Zero(df), df, dist[i]); // a disabled plane: 0, as ever
         continue;
@@ -121,7 +123,7 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   float* dist[kMaxClipPlanes];
   size_t v = first;
   for (; v + N <= last; v += N) {
-    for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
+    for (int i = 0; i < nUser; ++i)
       dist[i] = out.planeDistances.data() + i * stride + v;
     group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v, dist,
           out.projected.data() + v);
@@ -139,7 +141,7 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     distP[i] = distT[i];
   group(pos, clip, codes, distP, proj);
   std::memcpy(clipOut + 4 * v, clip, n * 4 * sizeof(float));
-  for (int i = 0; i < kMaxClipPlanes && draw.clipPlaneMask; ++i)
+  for (int i = 0; i < nUser; ++i)
     std::memcpy(out.planeDistances.data() + i * stride + v, distT[i], n * sizeof(float));
   std::memcpy(out.outcodes.data() + v, codes, n * sizeof(uint32_t));
   std::memcpy(out.projected.data() + v, proj, n * sizeof(ProjectedVertex));

@@ -127,9 +127,11 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
           REQUIRE(tv.outcodes[v] == e.code);
           for (int k = 0; k < 4; ++k)
             REQUIRE(same(tv.clip[v][k], e.clip[k]));
+          // The planes up to the last enabled one, a disabled one 0; none beyond it written.
           for (int i = 0; i < kMaxClipPlanes; ++i)
-            REQUIRE(
-                same(tv.planeDistances[i * n + v], (d.clipPlaneMask >> i) & 1 ? e.dist[i] : 0.0f));
+            REQUIRE(same(tv.planeDistances[i * n + v], i >= userPlaneCount(d.clipPlaneMask) ? -7.0f
+                                                       : (d.clipPlaneMask >> i) & 1 ? e.dist[i]
+                                                                                    : 0.0f));
           if (e.code == 0) {
             const WindowVertex w = toWindow(e.clip, vp);
             REQUIRE(tv.projected[v].XY == w.XY);
@@ -348,7 +350,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
       TransformedVertices tv;
       const size_t n = positions.size();
       tv.clip.resize(n);
-      tv.planeDistances.resize(planes ? n * kMaxClipPlanes : 0);
+      tv.planeDistances.resize(n * static_cast<size_t>(userPlaneCount(planes)));
       tv.outcodes.resize(n);
       tv.outcodes.resize(n);
       tv.projected.resize(n);
