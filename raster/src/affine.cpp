@@ -29,10 +29,12 @@ Shares loadShares(std::span<const uint64_t> load, int threads) {
   if (total == 0)
     return evenShares(n, threads);
   const size_t k = shareCount(n, threads);
-  Shares sh = evenShares(n, 1);
+  Shares sh;
+  sh.items.resize(n);
+  std::iota(sh.items.begin(), sh.items.end(), 0u);
   // Share s starts at the first item whose middle is past s / k of the load: 2 (load before it)
   // + its load > 2 s total / k.
-  sh.start.assign(1, 0);
+  sh.start.push_back(0);
   uint64_t before = 0;
   size_t s = 1;
   for (size_t i = 0; i < n; ++i) {
@@ -43,12 +45,11 @@ Shares loadShares(std::span<const uint64_t> load, int threads) {
   for (; s <= k; ++s)
     sh.start.push_back(n);
   for (size_t j = 0; j < k; ++j) {
-    const auto first = sh.items.begin() + static_cast<std::ptrdiff_t>(sh.start[j]);
-    const auto last = sh.items.begin() + static_cast<std::ptrdiff_t>(sh.start[j + 1]);
-    uint64_t shareLoad = 0;
-    for (auto it = first; it != last; ++it)
-      shareLoad += load[*it];
-    std::stable_partition(first, last,
+    const auto first = static_cast<std::ptrdiff_t>(sh.start[j]);
+    const auto last = static_cast<std::ptrdiff_t>(sh.start[j + 1]);
+    const uint64_t shareLoad =
+        std::accumulate(load.begin() + first, load.begin() + last, uint64_t(0));
+    std::stable_partition(sh.items.begin() + first, sh.items.begin() + last,
                           [&](uint32_t i) { return load[i] * kHeavyShare > shareLoad; });
   }
   return sh;

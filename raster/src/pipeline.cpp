@@ -317,7 +317,7 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   std::vector<uint64_t> load(tiles, kClearLoad);
   for (size_t c = 0; c < activeChunks; ++c)
     for (size_t t = 0; t < tiles; ++t)
-      load[t] += bins[c].first[t + 1] - bins[c].first[t];
+      load[t] += bins[c].tile(t).size();
   detail::forEachAffine(detail::loadShares(load, arena.max_concurrency()), [&](size_t tile) {
     task(taskMs, tile,
          [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });

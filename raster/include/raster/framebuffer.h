@@ -30,6 +30,8 @@ inline constexpr uint32_t packRgba8(uint32_t r, uint32_t g, uint32_t b, uint32_t
   return r | (g << 8) | (b << 16) | (a << 24);
 }
 
+namespace detail {
+
 // Storage aligned to a cache line (64 bytes), for the pixel arrays: each block's 256 bytes of
 // colour, depth or ids then fill four whole lines, a vector of 16 pixels is one line, and no line
 // holds pixels of two blocks, which two tiles drawn on two threads at once could both write.
@@ -47,6 +49,8 @@ struct CacheLineAllocator {
     return true;
   }
 };
+
+} // namespace detail
 
 class Framebuffer {
 public:
@@ -83,9 +87,9 @@ public:
 
 private:
   int width_, height_, blocksX_, blocksY_;
-  std::vector<uint32_t, CacheLineAllocator<uint32_t>> color_;
-  std::vector<float, CacheLineAllocator<float>> depth_;
-  std::vector<uint32_t, CacheLineAllocator<uint32_t>> prim_;
+  std::vector<uint32_t, detail::CacheLineAllocator<uint32_t>> color_;
+  std::vector<float, detail::CacheLineAllocator<float>> depth_;
+  std::vector<uint32_t, detail::CacheLineAllocator<uint32_t>> prim_;
 };
 
 } // namespace raster
