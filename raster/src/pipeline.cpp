@@ -345,10 +345,27 @@ uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCa
         fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
   uint64_t written = 0;
   ShadeInputs in{};
-  for (size_t c = 0; c < activeChunks; ++c) {
+  // The kernel asks for its bin's records kRecordsAhead ahead, within the bin. The first ones of
+  // the tile's next non-empty bin are asked for here, as the bin before it starts, so that no bin
+  // but the tile's first starts on records still in memory (setup streamed them there).
+  size_t next = 0;
+  auto prefetchNext = [&](size_t from) {
+    for (next = from; next < activeChunks && bins[next].tile(tile).empty(); ++next) {
+    }
+    if (next == activeChunks)
+      return;
+    const std::span<const uint32_t> bin = bins[next].tile(tile);
+    const TriangleSetup* setups = setupParts[next].data();
+    for (size_t j = 0; j < std::min(bin.size(), kRecordsAhead); ++j) {
+      const char* r = reinterpret_cast<const char*>(&setups[bin[j]]);
+      for (size_t b = 0; b < sizeof(TriangleSetup); b += 64)
+        hwy::Prefetch(r + b);
+    }
+  };
+  prefetchNext(0);
+  for (size_t c = next; c < activeChunks; c = next) {
+    prefetchNext(c + 1);
     const std::span<const uint32_t> bin = bins[c].tile(tile);
-    if (bin.empty())
-      continue;
     const TriangleSetup* setups = setupParts[c].data();
     const DrawCall& d = draws[clipParts[c].draw]; // one draw per chunk
     in.state = &d.state;

@@ -221,12 +221,12 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
   return written;
 }
 
-// The set-up records ahead in the bin whose cache lines are asked for early: the record (setup
-// streamed it to memory; both its lines), and the normals of its vertices (whose indices the
-// record holds, read from one prefetched before). A frame of a million triangles drew 5 % faster
-// for the normals' prefetch and the indices' it then needed (the headline's vertices stay in cache;
-// docs/benchmarks.md).
-inline constexpr size_t kRecordsAhead = 8, kNormalsAhead = 2;
+// The set-up records ahead in the bin whose cache lines are asked for early: the record
+// (kRecordsAhead, stages.h; the tile loop asks for those past the bin's end), and the normals of
+// its vertices (whose indices the record holds, read from one prefetched before). A frame of a
+// million triangles drew 5 % faster for the normals' prefetch and the indices' it then needed (the
+// headline's vertices stay in cache; docs/benchmarks.md).
+inline constexpr size_t kNormalsAhead = 2;
 inline constexpr size_t kCacheLine = 64;
 
 template <bool kCommon>

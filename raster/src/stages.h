@@ -352,6 +352,11 @@ inline bool isCommonState(const DrawState& s, const ShadeInputs& in) {
          s.blend == Blend::None && s.shading == Shading::Lambert && !in.hasColors && in.hasNormals;
 }
 
+// How many records ahead of the one being drawn a tile's set-up records are asked for (both their
+// cache lines: setup streamed them to memory): within a bin by the rasterise kernel, and across
+// the tile's bins, from one chunk's to the next, by the tile loop (pipeline.cpp).
+inline constexpr size_t kRecordsAhead = 8;
+
 // Draws the set-up records that `bin` lists (indices into setups, in submission order) of one
 // draw into the part of fb inside rect. `in` holds the draw's inputs; the kernel sets its idx and
 // primitiveId per triangle. Returns the fragments written.
