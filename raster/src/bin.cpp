@@ -1,6 +1,7 @@
 // bin: sort-middle. Each triangle goes to the tiles its bounding box touches, less
 // the tiles that one of its edges rejects outright; order is submission order.
 #include <algorithm>
+#include <cassert>
 
 #include "stages.h"
 
@@ -34,10 +35,9 @@ void binTriangleSpanning(const TriangleSetup& t, uint32_t index, const TileGrid&
     }
 }
 
-void ChunkBins::sortByTile(size_t tiles) {
-  first.assign(tiles + 1, 0);
-  for (const uint64_t p : pairs)
-    ++first[(p >> 32) + 1];
+void ChunkBins::sortByTile() {
+  assert(!first.empty() && "ChunkBins: reset before binning");
+  const size_t tiles = first.size() - 1;
   for (size_t t = 0; t < tiles; ++t)
     first[t + 1] += first[t];
   cursor.assign(first.begin(), first.end() - 1);

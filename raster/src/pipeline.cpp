@@ -279,10 +279,10 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
       part.clear();
       part.draw = ch.draw;
       ChunkBins& b = bins[c];
-      b.pairs.clear();
+      b.reset(tiles);
       kernel.clipSetupTriangles(draws[ch.draw], vertices[ch.draw], vp, ch.first, ch.last, grid,
                                 part, setupParts[c], b, chunkCounts[c]);
-      b.sortByTile(tiles);
+      b.sortByTile();
     });
   });
   if (profile)

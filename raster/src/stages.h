@@ -200,19 +200,31 @@ struct TileGrid {
 TileGrid makeTileGrid(int tileSize, int width, int height);
 
 // A chunk's triangles by tile, in submission order: the indices (into the chunk's set-up
-// records) binned to tile t are tile(t). Binning appends (tile, index) pairs; sortByTile
-// then orders them by tile, stably (a counting sort). Its memory is the chunk's largest
+// records) binned to tile t are tile(t). Binning appends (tile, index) pairs and counts each
+// tile's; sortByTile then orders them by tile, stably (a counting sort, whose counting pass the
+// binning has done: a million triangles drew 3 % faster so; docs/benchmarks.md, the ninth
+// sitting). reset(tiles) starts a chunk's binning on a grid of that many tiles. Its memory is the
+// chunk's largest
 // number of pairs so far, whichever tiles they fell in: a frame whose triangles fall in
 // other tiles than the last one's reuses it (per-tile lists would each keep the most that
 // tile ever had, and grow as the view wanders).
 struct ChunkBins {
   std::vector<uint64_t> pairs; // tile << 32 | index, as binned
-  std::vector<uint32_t> first; // per tile and one more: where its indices start in items
+  // Per tile and one more: as binned, first[t + 1] counts tile t's pairs; sorted, first[t] is
+  // where its indices start in items.
+  std::vector<uint32_t> first;
   std::vector<uint32_t> items;
   std::vector<uint32_t> cursor;
 
-  void add(size_t tile, uint32_t index) { pairs.push_back(uint64_t(tile) << 32 | index); }
-  void sortByTile(size_t tiles);
+  void reset(size_t tiles) {
+    pairs.clear();
+    first.assign(tiles + 1, 0);
+  }
+  void add(size_t tile, uint32_t index) {
+    pairs.push_back(uint64_t(tile) << 32 | index);
+    ++first[tile + 1];
+  }
+  void sortByTile();
   bool empty() const { return pairs.empty(); }
   std::span<const uint32_t> tile(size_t t) const {
     return {items.data() + first[t], first[t + 1] - first[t]};

@@ -251,7 +251,7 @@ TEST_CASE("a chunk's bins: each tile's indices in binning order, the memory that
   for (int frame = 0; frame < 50; ++frame) {
     const size_t tiles = frame < 25 ? 192 : 12; // the grid may change between frames
     std::vector<std::vector<uint32_t>> want(tiles);
-    bins.pairs.clear();
+    bins.reset(tiles);
     for (uint32_t i = 0; i < 3000; ++i) {
       // A frame's triangles crowd into a few tiles, other ones each frame.
       const size_t tile = (frame * 7 + rng() % 3) % tiles;
@@ -263,7 +263,7 @@ TEST_CASE("a chunk's bins: each tile's indices in binning order, the memory that
         want[other].push_back(i);
       }
     }
-    bins.sortByTile(tiles);
+    bins.sortByTile();
     for (size_t t = 0; t < tiles; ++t) {
       const std::span<const uint32_t> got = bins.tile(t);
       REQUIRE(std::vector<uint32_t>(got.begin(), got.end()) == want[t]);
@@ -274,8 +274,8 @@ TEST_CASE("a chunk's bins: each tile's indices in binning order, the memory that
     if (frame > 5) // at most 3,000 x 2 pairs a frame, the vectors grown to that by now
       REQUIRE(now <= capacity);
   }
-  bins.pairs.clear();
-  bins.sortByTile(4);
+  bins.reset(4);
+  bins.sortByTile();
   for (size_t t = 0; t < 4; ++t)
     REQUIRE(bins.tile(t).empty());
 }
@@ -342,6 +342,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
   d.clipPlanes[2] = {0.3, -1.0, 0.2, 0.9};
   const Viewport vp = makeViewport(1024, 768);
   const TileGrid grid = makeTileGrid(64, 1024, 768);
+  const size_t tiles = size_t(grid.tilesX) * grid.tilesY;
   const uint32_t triangles = static_cast<uint32_t>(indices.size() / 3);
   for (uint32_t planes : {0u, 1u << 2})
     for (bool cull : {false, true}) {
@@ -362,6 +363,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
           clipTriangles(d, tv, vp, first, first + count, part);
           std::vector<TriangleSetup> want;
           ChunkBins wantBins;
+          wantBins.reset(tiles);
           SetupCounts wantCounts;
           const uint32_t wantN = setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
           if (count == triangles - first) { // the set exercises every outcome
@@ -402,6 +404,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
             ClipOutput clipped;
             std::vector<TriangleSetup> got;
             ChunkBins gotBins;
+            gotBins.reset(tiles);
             ClipSetupCounts gotCounts;
             const uint32_t gotN = kernels(isa).clipSetupTriangles(
                 d, tv, vp, first, first + count, grid, clipped, got, gotBins, gotCounts);
@@ -410,6 +413,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
             REQUIRE(clipped.needClipping == part.needClipping);
             REQUIRE(gotCounts.setup.culled == wantCounts.culled);
             REQUIRE(gotBins.pairs == wantBins.pairs);
+            REQUIRE(gotBins.first == wantBins.first); // each tile's count, kept as binned
             for (uint32_t i = 0; i < gotN; ++i) {
               CAPTURE(i);
               REQUIRE(sameRecord(got[i], want[i]));
@@ -439,6 +443,7 @@ TEST_CASE("the fused clip and setup kernels report the first index out of range,
     clipped.draw = 4;
     std::vector<TriangleSetup> out;
     ChunkBins bins;
+    bins.reset(size_t(grid.tilesX) * grid.tilesY);
     ClipSetupCounts counts;
     REQUIRE_THROWS_WITH(
         kernels(isa).clipSetupTriangles(d, tv, vp, 0, 4, grid, clipped, out, bins, counts),
@@ -492,11 +497,12 @@ TEST_CASE("the rasterise kernel compiled for the common state draws what the one
   ClipOutput clipped;
   std::vector<TriangleSetup> setups;
   ChunkBins bins;
+  bins.reset(tiles);
   ClipSetupCounts counts;
   kernels(Isa::Scalar)
       .clipSetupTriangles(d, tv, vp, 0, static_cast<uint32_t>(indices.size() / 3), grid, clipped,
                           setups, bins, counts);
-  bins.sortByTile(tiles);
+  bins.sortByTile();
   ShadeInputs in{};
   in.state = &d.state;
   in.normals = normals.data();
