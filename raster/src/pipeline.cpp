@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cassert>
 #include <chrono>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -27,7 +28,7 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-constexpr uint32_t kTrianglesPerChunk = 4096;
+constexpr uint32_t kTrianglesPerChunk = 4096, kLeastChunk = 512;
 constexpr size_t kVerticesPerChunk = 4096;
 // A tile's clear, as a load beside the records binned to it: about what drawing that many
 // records of small triangles costs (a few microseconds).
@@ -255,12 +256,49 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   struct Chunk {
     uint32_t draw, first, last;
   };
+  // The submitted triangles of every draw, one after the other, cut into one share per thread of
+  // (nearly) equal counts; each share into chunks within one draw, of kTrianglesPerChunk but for
+  // the share's last ones (with more than one share), each half the triangles the share has left,
+  // down to kLeastChunk (a rest below it joins the chunk before). Its thread works through them
+  // from the front, and the others take from the back: the stage ends on small chunks. With chunks
+  // all of one size, the thread still at work when the other ran out of chunks went on for 40 to 54
+  // us on average at 2 threads on the paper's scene, the rest of a whole chunk (docs/benchmarks.md,
+  // the ninth sitting).
+  uint64_t total = 0;
+  for (const DrawCall& d : draws)
+    total += d.indices.size() / 3;
+  const size_t k = std::max<size_t>(
+      1, std::min<uint64_t>(static_cast<uint64_t>(arena.max_concurrency()), total));
   std::vector<Chunk> chunks;
-  for (uint32_t di = 0; di < draws.size(); ++di) {
-    const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
-    for (uint32_t f = 0; f < n; f += kTrianglesPerChunk)
-      chunks.push_back({di, f, std::min(n, f + kTrianglesPerChunk)});
+  Shares shares;
+  shares.start.push_back(0);
+  {
+    uint32_t di = 0, at = 0; // the next triangle: draw di's triangle at
+    for (size_t sh = 0; sh < k; ++sh) {
+      uint64_t left = (sh + 1) * total / k - sh * total / k; // the share's triangles
+      while (left > 0) {
+        const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
+        if (at == n) {
+          ++di;
+          at = 0;
+          continue;
+        }
+        uint64_t size = kTrianglesPerChunk;
+        if (k > 1) {
+          size = std::clamp<uint64_t>(left / 2, kLeastChunk, kTrianglesPerChunk);
+          if (left - std::min(size, left) < kLeastChunk) // no smaller piece after it
+            size = left;
+        }
+        size = std::min<uint64_t>({size, left, n - at});
+        chunks.push_back({di, at, at + static_cast<uint32_t>(size)});
+        at += static_cast<uint32_t>(size);
+        left -= size;
+      }
+      shares.start.push_back(chunks.size());
+    }
   }
+  shares.items.resize(chunks.size());
+  std::iota(shares.items.begin(), shares.items.end(), 0u);
   const size_t nChunks = chunks.size();
   const size_t tiles = static_cast<size_t>(grid.tilesX) * grid.tilesY;
   activeChunks = nChunks;
@@ -272,7 +310,7 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   std::vector<ClipSetupCounts> chunkCounts(nChunks);
   std::vector<double> taskMs(profile ? nChunks : 0);
   const auto l0 = Clock::now();
-  detail::forEachAffine(detail::evenShares(nChunks, arena.max_concurrency()), [&](size_t c) {
+  detail::forEachAffine(shares, [&](size_t c) {
     task(taskMs, c, [&] {
       const Chunk& ch = chunks[c];
       ClipOutput& part = clipParts[c];

@@ -236,8 +236,10 @@ TEST_CASE("profiling a frame changes no pixel and counts the tasks the frame has
     for (const StageProfile& sp : plain.stats.profile)
       CHECK(sp.tasks == 0); // nothing timed inside without the option
     const StageProfile* st = profiled.stats.profile.data();
-    CHECK(st[0].tasks == 7);     // 27,000 vertices in chunks of 4096
-    CHECK(st[1].tasks == 3);     // 9,000 triangles in chunks of 4096
+    CHECK(st[0].tasks == 7); // 27,000 vertices in chunks of 4096
+    // 9,000 triangles in chunks of 4096 on one thread; on two, two shares of 4,500, each in
+    // chunks of half the triangles it has left: 2,250, 1,125, 562 and the last 563.
+    CHECK(st[1].tasks == (threads == 1 ? 3 : 8));
     CHECK(st[2].tasks == 4 * 3); // 64-pixel tiles over 200 x 152
     for (size_t k = 0; k < 3; ++k) {
       CHECK(st[k].taskMaxMs <= st[k].taskSumMs);
