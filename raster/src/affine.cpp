@@ -49,8 +49,12 @@ Shares loadShares(std::span<const uint64_t> load, int threads) {
     const auto last = static_cast<std::ptrdiff_t>(sh.start[j + 1]);
     const uint64_t shareLoad =
         std::accumulate(load.begin() + first, load.begin() + last, uint64_t(0));
-    std::stable_partition(sh.items.begin() + first, sh.items.begin() + last,
-                          [&](uint32_t i) { return load[i] * kHeavyShare > shareLoad; });
+    const auto light =
+        std::stable_partition(sh.items.begin() + first, sh.items.begin() + last,
+                              [&](uint32_t i) { return load[i] * kHeavyShare > shareLoad; });
+    if (k > 1) // the others take from the far end: the lightest last
+      std::stable_sort(light, sh.items.begin() + last,
+                       [&](uint32_t a, uint32_t b) { return load[a] > load[b]; });
   }
   return sh;
 }

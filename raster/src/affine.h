@@ -31,10 +31,13 @@ Shares evenShares(size_t n, int threads);
 
 // Items 0 .. n - 1 cut into min(threads, n) contiguous shares of (nearly) equal load (item i's
 // load[i]), each then ordered with its items of more than 1 / kHeavyShare of the share's load
-// first, each part in the items' own order: the share's thread starts on its heavy items, and
-// the others, taking from the far end, take light ones. Not wholly by load: sorted so, a million
-// triangles drew 2 % slower, their tiles no longer drawn next to the tiles they share vertices
-// with (docs/benchmarks.md, the eighth sitting).
+// first, in the items' own order, and the rest after them, by load (the heavier first; with one
+// share, in their order): the share's thread starts on its heavy items, and the others, taking
+// from the far end, take the lightest, so that the stage ends on them. Not wholly by load: sorted
+// so, a million triangles drew 2 % slower, their dense tiles no longer drawn next to the tiles
+// they share vertices with (docs/benchmarks.md, the eighth sitting). The light ones by load: a
+// tile below the threshold drawn last by its own thread had held the stage 50 us longer on one
+// thread than on the other on the paper's scene (the ninth sitting).
 inline constexpr uint64_t kHeavyShare = 16;
 Shares loadShares(std::span<const uint64_t> load, int threads);
 

@@ -208,24 +208,37 @@ TEST_CASE("the affine parallel loop passes on an item's exception and stops taki
   }
 }
 
-TEST_CASE("shares by load: contiguous, of about equal load, each with its heavy items first",
+TEST_CASE("shares by load: contiguous, of about equal load, each with its heavy items first and "
+          "its lightest last",
           "[raster]") {
-  // Loads as the paper's scene's tiles: light, then four dense ones in two pairs.
+  // Loads as the paper's scene's tiles: light, two of them less so, then four dense ones in two
+  // pairs.
   std::vector<uint64_t> load(48, 64);
   load[19] = 9090;
   load[20] = 14889;
   load[27] = 11106;
   load[28] = 11564;
+  load[5] = 400;
+  load[33] = 300;
   const Shares two = loadShares(load, 2);
   REQUIRE(two.count() == 2);
-  CHECK(two.start[1] == 21); // 0 .. 20 hold 25,195 of 49,465; tile 21's middle is past half
-  // The dense tiles first in each share, then the others in their order.
+  CHECK(two.start[1] == 21); // 0 .. 20 hold 25,531 of 50,037; tile 21's middle is past half
+  // The dense tiles first in each share, then the others, the heavier first (the other thread
+  // takes from the far end), those of one load in their order.
   CHECK(two.items[0] == 19);
   CHECK(two.items[1] == 20);
-  CHECK(two.items[2] == 0);
+  CHECK(two.items[2] == 5);
+  CHECK(two.items[3] == 0);
+  CHECK(two.items[4] == 1);
   CHECK(two.items[21] == 27);
   CHECK(two.items[22] == 28);
-  CHECK(two.items[23] == 21);
+  CHECK(two.items[23] == 33);
+  CHECK(two.items[24] == 21);
+  // One share: its dense tiles first, the rest in their order (nothing to take from its end).
+  const Shares one = loadShares(load, 1);
+  REQUIRE(one.count() == 1);
+  CHECK(one.items[4] == 0);
+  CHECK(one.items[9] == 5);
   // No load at all: shares by count.
   const Shares none = loadShares(std::vector<uint64_t>(10, 0), 3);
   CHECK(none.start == std::vector<size_t>{0, 3, 6, 10});
