@@ -1,6 +1,7 @@
 // Shares for forEachAffine (affine.h).
 #include "affine.h"
 
+#include <algorithm>
 #include <numeric>
 
 namespace raster::detail {
@@ -57,6 +58,31 @@ Shares loadShares(std::span<const uint64_t> load, int threads) {
                        [&](uint32_t a, uint32_t b) { return load[a] > load[b]; });
   }
   return sh;
+}
+
+std::vector<uint64_t> cutsByTime(uint64_t total, size_t k, std::span<const uint64_t> ends,
+                                 std::span<const uint64_t> ns) {
+  assert(k > 0 && ends.size() == ns.size());
+  std::vector<uint64_t> cut(k + 1);
+  for (size_t s = 0; s <= k; ++s)
+    cut[s] = s * total / k;
+  const double sum = std::accumulate(ns.begin(), ns.end(), 0.0);
+  if (ns.empty() || ends.back() != total || sum <= 0)
+    return cut;
+  double before = 0; // the time of the parts before part i, which starts at begin
+  size_t i = 0;
+  uint64_t begin = 0;
+  for (size_t s = 1; s < k; ++s) {
+    const double target = sum * double(s) / double(k);
+    while (i + 1 < ns.size() && before + double(ns[i]) < target) {
+      before += double(ns[i]);
+      begin = ends[i++];
+    }
+    const double within = ns[i] > 0 ? std::clamp((target - before) / double(ns[i]), 0.0, 1.0) : 0;
+    cut[s] = std::clamp(begin + static_cast<uint64_t>(within * double(ends[i] - begin)), cut[s - 1],
+                        total);
+  }
+  return cut;
 }
 
 } // namespace raster::detail

@@ -41,6 +41,13 @@ Shares evenShares(size_t n, int threads);
 inline constexpr uint64_t kHeavyShare = 16;
 Shares loadShares(std::span<const uint64_t> load, int threads);
 
+// Where to cut items 0 .. total - 1, taken in order, into k runs of equal time: cut[s] is where run
+// s starts (cut[0] = 0, cut[k] = total), from the last frame's parts of them, which ended at
+// ends[i] (rising, the last at total) and took ns[i], taken as spread evenly over their items;
+// by count (s total / k) without them.
+std::vector<uint64_t> cutsByTime(uint64_t total, size_t k, std::span<const uint64_t> ends,
+                                 std::span<const uint64_t> ns);
+
 // Runs body(item) for every item of the shares, each exactly once, on the threads of the current
 // task arena (on the calling thread, in order, for one share). The thread in the arena's slot s
 // works through share s from its front, and a thread whose share is done takes the others'

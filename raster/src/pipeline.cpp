@@ -78,6 +78,12 @@ struct Rasterizer::Impl {
   std::vector<std::vector<detail::TriangleSetup>> setupParts;
   std::vector<detail::ChunkBins> bins;
   size_t activeChunks = 0;
+  // The last frame's setup chunks: how many triangles it had in all, where each chunk ended among
+  // them, and how long it took (nanoseconds), for the next frame's shares (clipSetupBin).
+  struct ChunkTimes {
+    uint64_t total = 0;
+    std::vector<uint64_t> end, ns;
+  } chunkTimes;
   bool profile = false; // RasterOptions::profile
 
   Impl(int threads, detail::Kernels k, bool prof) : arena(threads), kernel(k), profile(prof) {}
@@ -256,26 +262,31 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   struct Chunk {
     uint32_t draw, first, last;
   };
-  // The submitted triangles of every draw, one after the other, cut into one share per thread of
-  // (nearly) equal counts; each share into chunks within one draw, of kTrianglesPerChunk but for
-  // the share's last ones (with more than one share), each half the triangles the share has left,
-  // down to kLeastChunk (a rest below it joins the chunk before). Its thread works through them
-  // from the front, and the others take from the back: the stage ends on small chunks. With chunks
-  // all of one size, the thread still at work when the other ran out of chunks went on for 40 to 54
-  // us on average at 2 threads on the paper's scene, the rest of a whole chunk (docs/benchmarks.md,
-  // the ninth sitting).
+  // The submitted triangles of every draw, one after the other, cut into one share per thread:
+  // of equal time by the last frame's chunks when it had as many triangles, else of equal counts
+  // (the triangles the user planes cut, far slower than the rest, crowd into a few chunks: by
+  // count, one share of the paper's scene took 40 to 65 us longer than the other at 2 threads).
+  // Each share is cut into chunks within one draw, of kTrianglesPerChunk but for the share's last
+  // ones (with more than one share), each half the triangles the share has left, down to
+  // kLeastChunk (a rest below it joins the chunk before). Its thread works through them from the
+  // front, and the others take from the back, so the stage ends on small chunks: with chunks all of
+  // one size, the thread still at work when the other ran out went on for 40 to 54 us on average
+  // (docs/benchmarks.md, the ninth sitting).
   uint64_t total = 0;
   for (const DrawCall& d : draws)
     total += d.indices.size() / 3;
   const size_t k = std::max<size_t>(
       1, std::min<uint64_t>(static_cast<uint64_t>(arena.max_concurrency()), total));
+  const std::vector<uint64_t> cut = k > 1 && chunkTimes.total == total
+                                        ? cutsByTime(total, k, chunkTimes.end, chunkTimes.ns)
+                                        : cutsByTime(total, k, {}, {});
   std::vector<Chunk> chunks;
   Shares shares;
   shares.start.push_back(0);
   {
     uint32_t di = 0, at = 0; // the next triangle: draw di's triangle at
     for (size_t sh = 0; sh < k; ++sh) {
-      uint64_t left = (sh + 1) * total / k - sh * total / k; // the share's triangles
+      uint64_t left = cut[sh + 1] - cut[sh]; // the share's triangles
       while (left > 0) {
         const uint32_t n = static_cast<uint32_t>(draws[di].indices.size() / 3);
         if (at == n) {
@@ -310,7 +321,19 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   std::vector<ClipSetupCounts> chunkCounts(nChunks);
   std::vector<double> taskMs(profile ? nChunks : 0);
   const auto l0 = Clock::now();
+  // This frame's chunks, where they end among all the draws' triangles, for the next frame's cuts.
+  chunkTimes.total = total;
+  chunkTimes.end.resize(nChunks);
+  chunkTimes.ns.resize(nChunks);
+  {
+    std::vector<uint64_t> drawStart(draws.size() + 1, 0);
+    for (size_t d = 0; d < draws.size(); ++d)
+      drawStart[d + 1] = drawStart[d] + draws[d].indices.size() / 3;
+    for (size_t c = 0; c < nChunks; ++c)
+      chunkTimes.end[c] = drawStart[chunks[c].draw] + chunks[c].last;
+  }
   detail::forEachAffine(shares, [&](size_t c) {
+    const auto t0 = Clock::now();
     task(taskMs, c, [&] {
       const Chunk& ch = chunks[c];
       ClipOutput& part = clipParts[c];
@@ -322,6 +345,8 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
                                 part, setupParts[c], b, chunkCounts[c]);
       b.sortByTile();
     });
+    chunkTimes.ns[c] = static_cast<uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
   });
   if (profile)
     summarise(stats.profile[1], taskMs, msSince(l0));

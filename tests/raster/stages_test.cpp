@@ -244,6 +244,42 @@ TEST_CASE("shares by load: contiguous, of about equal load, each with its heavy 
   CHECK(none.start == std::vector<size_t>{0, 3, 6, 10});
 }
 
+TEST_CASE("cuts by time: runs of equal time by the last frame's parts, by count without them",
+          "[raster]") {
+  using V = std::vector<uint64_t>;
+  CHECK(cutsByTime(100, 2, {}, {}) == V{0, 50, 100});
+  CHECK(cutsByTime(10, 3, {}, {}) == V{0, 3, 6, 10});
+  // Parts of equal time: the cuts by count.
+  CHECK(cutsByTime(100, 2, V{25, 50, 75, 100}, V{7, 7, 7, 7}) == V{0, 50, 100});
+  // One slow part: its time spread over its items, the cut inside it.
+  CHECK(cutsByTime(100, 2, V{40, 60, 100}, V{10, 60, 10}) == V{0, 50, 100});
+  CHECK(cutsByTime(100, 2, V{40, 60, 100}, V{10, 30, 40}) == V{0, 60, 100});
+  CHECK(cutsByTime(100, 2, V{40, 60, 100}, V{50, 10, 20}) == V{0, 32, 100});
+  CHECK(cutsByTime(100, 2, V{40, 60, 100}, V{30, 10, 40}) == V{0, 60, 100});
+  CHECK(cutsByTime(100, 4, V{50, 100}, V{300, 100}) == V{0, 16, 33, 50, 100});
+  // Parts that do not end at the total (another frame's), or took no time: by count.
+  CHECK(cutsByTime(100, 2, V{40, 90}, V{5, 5}) == V{0, 50, 100});
+  CHECK(cutsByTime(100, 2, V{50, 100}, V{0, 0}) == V{0, 50, 100});
+  // Every cut in order and within the items, whatever the times.
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const uint64_t total = 1 + rng() % 5000;
+    V ends, ns;
+    for (uint64_t e = 0; e < total;) {
+      e = std::min(total, e + 1 + rng() % 700);
+      ends.push_back(e);
+      ns.push_back(rng() % 3 ? rng() % 100000 : 0);
+    }
+    const size_t k = 1 + rng() % 8;
+    const V cut = cutsByTime(total, k, ends, ns);
+    REQUIRE(cut.size() == k + 1);
+    REQUIRE(cut.front() == 0);
+    REQUIRE(cut.back() == total);
+    for (size_t s = 0; s < k; ++s)
+      REQUIRE(cut[s] <= cut[s + 1]);
+  }
+}
+
 TEST_CASE("a pixel's tile by the grid's reciprocal equals the division for every tile size",
           "[raster]") {
   for (int size = kBlockSize; size <= 256; size += kBlockSize) {
