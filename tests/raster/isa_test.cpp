@@ -213,6 +213,12 @@ TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile siz
         Rasterizer rz({.isa = isa, .threads = threads, .tileSize = tile});
         rz.draw(dirty, draws, ClearValues{});
         requireIdentical(ref.fb, dirty);
+        // The next frame shares setup out by the first one's chunk times (cutsByTime): other
+        // chunks, the same pixels.
+        if (threads > 1) {
+          rz.draw(dirty, draws, ClearValues{});
+          requireIdentical(ref.fb, dirty);
+        }
       }
 }
 
