@@ -200,13 +200,12 @@ struct TileGrid {
 TileGrid makeTileGrid(int tileSize, int width, int height);
 
 // A chunk's triangles by tile, in submission order: the indices (into the chunk's set-up
-// records) binned to tile t are tile(t). Binning appends (tile, index) pairs and counts each
-// tile's; sortByTile then orders them by tile, stably (a counting sort, whose counting pass the
-// binning has done: a million triangles drew 3 % faster so; docs/benchmarks.md, the ninth
-// sitting). reset(tiles) starts a chunk's binning on a grid of that many tiles. Its memory is the
-// chunk's largest
-// number of pairs so far, whichever tiles they fell in: a frame whose triangles fall in
-// other tiles than the last one's reuses it (per-tile lists would each keep the most that
+// records) binned to tile t are tile(t), once sorted. reset(tiles) starts a chunk's binning on a
+// grid of that many tiles; binning appends (tile, index) pairs and counts each tile's; sortByTile
+// then orders them by tile, stably (a counting sort, whose counting pass the binning has done: a
+// million triangles drew 3 % faster so; docs/benchmarks.md, the ninth sitting). Its memory is the
+// chunk's largest number of pairs so far, whichever tiles they fell in: a frame whose triangles
+// fall in other tiles than the last one's reuses it (per-tile lists would each keep the most that
 // tile ever had, and grow as the view wanders).
 struct ChunkBins {
   std::vector<uint64_t> pairs; // tile << 32 | index, as binned
