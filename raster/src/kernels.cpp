@@ -26,9 +26,9 @@ uint64_t rasterizeBinAnyState(const TriangleSetup* setups, std::span<const uint3
   return rasterizeBinT<false>(setups, bin, draw, in, rect, fb);
 }
 
-void transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
-                       TransformedVertices& out) {
-  transformVerticesImpl(draw, vp, first, last, out);
+uint32_t transformVertices(const DrawCall& draw, const Viewport& vp, size_t first, size_t last,
+                           TransformedVertices& out) {
+  return transformVerticesImpl(draw, vp, first, last, out);
 }
 
 uint32_t clipSetupTriangles(const DrawCall& draw, const TransformedVertices& v, const Viewport& vp,

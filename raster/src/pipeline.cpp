@@ -242,12 +242,18 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
   // One parallel loop over the chunks of every draw.
   std::vector<double> taskMs(profile ? vchunks.size() : 0);
   const auto l0 = Clock::now();
+  std::vector<uint32_t> chunkOr(vchunks.size());
   detail::forEachAffine(detail::evenShares(vchunks.size(), arena.max_concurrency()), [&](size_t c) {
     task(taskMs, c, [&] {
       const VertexChunk& ch = vchunks[c];
-      kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
+      chunkOr[c] =
+          kernel.transformVertices(draws[ch.draw], vp, ch.first, ch.last, vertices[ch.draw]);
     });
   });
+  for (TransformedVertices& tv : vertices)
+    tv.outcodesOr = 0;
+  for (size_t c = 0; c < vchunks.size(); ++c)
+    vertices[vchunks[c].draw].outcodesOr |= chunkOr[c];
   if (profile)
     summarise(stats.profile[0], taskMs, msSince(l0));
 }

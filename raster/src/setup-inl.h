@@ -150,6 +150,8 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
     ++n;
   };
 
+  // No vertex outside a plane (nor of infinite or NaN coordinates): every triangle is inside.
+  const bool allInside = v.outcodesOr == 0;
   for (uint32_t g = first; g < last; g += static_cast<uint32_t>(N)) {
     const size_t count = std::min<size_t>(N, last - g);
     const uint32_t* idxs = &draw.indices[3 * size_t(g)];
@@ -167,23 +169,26 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           indexOutOfRange(clipped, m, nVertices);
       }
     const VI v0 = hn::BitCast(di, i0), v1 = hn::BitCast(di, i1), v2 = hn::BitCast(di, i2);
-    // The corners' outcodes, and below their positions, read lane by lane into arrays and loaded
-    // as vectors: faster here than their nine gathers on this machine's CPU (AMD Zen 5), though a
-    // gather alone is not the slower (bench/gather_bench); these loads seem to overlap the group's
-    // other work better. The depth and 1 / w read so were no faster, and are gathered (the fifth
-    // sitting, docs/benchmarks.md).
-    HWY_ALIGN uint32_t codes[3][kMaxN];
-    for (size_t l = 0; l < N; ++l)
-      for (int k = 0; k < 3; ++k)
-        codes[k][l] = v.outcodes[idxs[3 * l + k]];
-    const VU c0 = hn::Load(du, codes[0]), c1 = hn::Load(du, codes[1]), c2 = hn::Load(du, codes[2]);
-    const VU any = hn::Or(hn::Or(c0, c1), c2);
-    const auto rejected = hn::Or(hn::Ne(hn::And(hn::And(c0, c1), c2), hn::Zero(du)),
-                                 hn::Ne(hn::And(any, notFinite), hn::Zero(du)));
-    const auto inside = hn::Eq(any, hn::Zero(du));
+    // The corners' outcodes, unless none is set in the draw, and below their positions, read lane
+    // by lane into arrays and loaded as vectors: faster here than their nine gathers on this
+    // machine's CPU (AMD Zen 5), though a gather alone is not the slower (bench/gather_bench);
+    // these loads seem to overlap the group's other work better. The depth and 1 / w read so were
+    // no faster, and are gathered (the fifth sitting, docs/benchmarks.md).
     const uint64_t valid = (uint64_t(1) << count) - 1;
-    const uint64_t insideBits = maskBits(du, inside) & valid;
-    const uint64_t clipBits = valid & ~insideBits & ~maskBits(du, rejected);
+    uint64_t insideBits = valid, clipBits = 0;
+    if (!allInside) {
+      HWY_ALIGN uint32_t codes[3][kMaxN];
+      for (size_t l = 0; l < N; ++l)
+        for (int k = 0; k < 3; ++k)
+          codes[k][l] = v.outcodes[idxs[3 * l + k]];
+      const VU c0 = hn::Load(du, codes[0]), c1 = hn::Load(du, codes[1]),
+               c2 = hn::Load(du, codes[2]);
+      const VU any = hn::Or(hn::Or(c0, c1), c2);
+      const auto rejected = hn::Or(hn::Ne(hn::And(hn::And(c0, c1), c2), hn::Zero(du)),
+                                   hn::Ne(hn::And(any, notFinite), hn::Zero(du)));
+      insideBits = maskBits(du, hn::Eq(any, hn::Zero(du))) & valid;
+      clipBits = valid & ~insideBits & ~maskBits(du, rejected);
+    }
     counts.afterClip += static_cast<uint64_t>(std::popcount(insideBits));
     if (insideBits == 0 && clipBits == 0)
       continue;

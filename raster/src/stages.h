@@ -86,6 +86,9 @@ struct TransformedVertices {
   // Apart from the rest: the trivial tests read only the outcodes.
   std::vector<uint32_t> outcodes;         // bit set: outside that plane
   std::vector<ProjectedVertex> projected; // valid where outcodes == 0
+  // The OR of every vertex's outcode: 0 when each is inside every plane, so that no triangle of
+  // the draw needs its outcodes read (setup-inl.h). All ones where it is not known.
+  uint32_t outcodesOr = ~0u;
 };
 
 // Guard-band factors: |x| <= guardX * w keeps window x within the guard band.
@@ -96,9 +99,10 @@ struct Viewport {
 Viewport makeViewport(int width, int height);
 
 // Transforms vertices [first, last) of the draw; out is sized for all of them. One
-// Highway kernel per SIMD target (vertex-inl.h), all bit-identical to toWindow.
-using TransformVerticesFn = void (*)(const DrawCall& draw, const Viewport& vp, size_t first,
-                                     size_t last, TransformedVertices& out);
+// Highway kernel per SIMD target (vertex-inl.h), all bit-identical to toWindow. Returns the OR of
+// the outcodes it wrote (for TransformedVertices::outcodesOr).
+using TransformVerticesFn = uint32_t (*)(const DrawCall& draw, const Viewport& vp, size_t first,
+                                         size_t last, TransformedVertices& out);
 
 // The perspective divide, viewport transform and snap of one clip-space vertex.
 WindowVertex toWindow(const glm::vec4& clip, const Viewport& vp);

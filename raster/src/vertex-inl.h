@@ -23,8 +23,8 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size_t first,
-                                  size_t last, TransformedVertices& out) {
+inline uint32_t transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size_t first,
+                                      size_t last, TransformedVertices& out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<float, decltype(dd)> df; // as many float lanes as double lanes
   const hn::Rebind<int32_t, decltype(dd)> di;
@@ -37,7 +37,7 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
   constexpr size_t kMaxN = HWY_MAX_BYTES / sizeof(double);
   const size_t N = hn::Lanes(dd);
   if (first >= last)
-    return;
+    return 0;
 
   const glm::mat4 m(draw.clipFromObject);
   // User planes in object space: dot(plane, eyeFromObject p) = dot(plane * eyeFromObject, p).
@@ -65,7 +65,8 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     return hn::DemoteTo(di, hn::Sub(hn::Add(c, shift), shift));
   };
 
-  // One group of N vertices: positions from pos, results to the given places.
+  // One group of N vertices: positions from pos, results to the given places; returns the
+  // outcodes.
   auto group = [&](const float* pos, float* clip, uint32_t* codes, float* const* dist,
                    ProjectedVertex* proj) {
     VF px, py, pz;
@@ -117,23 +118,29 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
         hn::Or(widen(snap(hn::Mul(wx, sub))), hn::ShiftLeft<32>(widen(snap(hn::Mul(wy, sub)))));
     hn::StoreInterleaved3(xy, hn::BitCast(du64, wz), hn::BitCast(du64, invW), du64,
                           reinterpret_cast<uint64_t*>(proj));
+    return code;
   };
 
   float* clipOut = &out.clip[0].x;
   float* dist[kMaxClipPlanes];
   size_t v = first;
+  VU anyCode = hn::Zero(du); // the OR of the groups' outcodes
   for (; v + N <= last; v += N) {
     for (int i = 0; i < nUser; ++i)
       dist[i] = out.planeDistances.data() + i * stride + v;
-    group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v, dist,
-          out.projected.data() + v);
+    anyCode = hn::Or(anyCode, group(&draw.positions[v].x, clipOut + 4 * v, out.outcodes.data() + v,
+                                    dist, out.projected.data() + v));
   }
+  HWY_ALIGN uint32_t codes[kMaxN];
+  hn::Store(anyCode, du, codes);
+  uint32_t any = 0;
+  for (size_t l = 0; l < N; ++l)
+    any |= codes[l];
   if (v == last)
-    return;
+    return any;
   // The last, partial group through local arrays (padded with the origin).
   const size_t n = last - v;
   HWY_ALIGN float pos[3 * kMaxN] = {}, clip[4 * kMaxN], distT[kMaxClipPlanes][kMaxN];
-  HWY_ALIGN uint32_t codes[kMaxN];
   HWY_ALIGN ProjectedVertex proj[kMaxN];
   std::memcpy(pos, &draw.positions[v].x, n * 3 * sizeof(float));
   float* distP[kMaxClipPlanes];
@@ -145,6 +152,9 @@ inline void transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size
     std::memcpy(out.planeDistances.data() + i * stride + v, distT[i], n * sizeof(float));
   std::memcpy(out.outcodes.data() + v, codes, n * sizeof(uint32_t));
   std::memcpy(out.projected.data() + v, proj, n * sizeof(ProjectedVertex));
+  for (size_t l = 0; l < n; ++l) // the padding's lanes left out
+    any |= codes[l];
+  return any;
 }
 
 } // namespace raster::detail::HWY_NAMESPACE

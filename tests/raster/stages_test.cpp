@@ -115,7 +115,11 @@ TEST_CASE("the vertex stage's SIMD kernels equal the scalar transform and toWind
         tv.outcodes.assign(n, 0xDEADu);
         const ProjectedVertex untouched{glm::i32vec2(-7), -7.0, -7.0};
         tv.projected.assign(n, untouched);
-        kernel(d, vp, first, last, tv);
+        const uint32_t any = kernel(d, vp, first, last, tv);
+        uint32_t wantAny = 0; // the OR of the outcodes written
+        for (size_t v = first; v < last; ++v)
+          wantAny |= reference(d, vp, positions[v]).code;
+        REQUIRE(any == wantAny);
         for (size_t v = 0; v < n; ++v) {
           CAPTURE(first, last, v);
           if (v < first || v >= last) { // untouched
@@ -470,6 +474,109 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
           }
         }
     }
+}
+
+TEST_CASE("the fused clip and setup kernels give the same records when told that no vertex is "
+          "outside a plane",
+          "[raster][isa]") {
+  // Triangles of a pixel or less to a few tiles, both facings, degenerate ones and shared
+  // vertices, only those whose vertices are inside every plane kept: then the vertex stage's OR of
+  // the outcodes is 0, and the fused kernel reads no outcode.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
+  DrawCall all;
+  all.clipFromObject = slantedPerspective();
+  all.eyeFromObject = glm::dmat4(1.0);
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  for (int t = 0; t < 3000; ++t) {
+    const glm::vec3 c(around(1.3f), around(1.3f), around(0.6f));
+    const int kind = static_cast<int>(rng() % 5);
+    const float r = kind == 0 ? 0.0015f : kind == 1 ? 0.01f : kind == 2 ? 0.3f : 0.05f;
+    for (int k = 0; k < 3; ++k) {
+      if (kind == 3 && !indices.empty()) { // an earlier triangle's vertex
+        indices.push_back(indices[rng() % indices.size()]);
+        continue;
+      }
+      const glm::vec3 p = kind == 4 ? c + glm::vec3(0.003f * k, 0.001f * k, 0.0f) // on a line
+                                    : c + glm::vec3(around(r), around(r), around(r));
+      positions.push_back(p);
+      indices.push_back(static_cast<uint32_t>(positions.size() - 1));
+    }
+  }
+  all.positions = positions;
+  all.indices = indices;
+  const Viewport vp = makeViewport(1024, 768);
+  auto transform = [&](const DrawCall& d, Isa isa, TransformedVertices& tv) {
+    const size_t n = d.positions.size();
+    tv.clip.resize(n);
+    tv.outcodes.resize(n);
+    tv.projected.resize(n);
+    return kernels(isa).transformVertices(d, vp, 0, n, tv);
+  };
+  TransformedVertices tvAll;
+  REQUIRE(transform(all, Isa::Scalar, tvAll) != 0); // some vertices outside
+  // The inside vertices, renumbered, and the triangles of three of them.
+  std::vector<glm::vec3> insidePositions;
+  std::vector<uint32_t> insideIndices, renumbered(positions.size(), ~0u);
+  for (size_t v = 0; v < positions.size(); ++v)
+    if (tvAll.outcodes[v] == 0) {
+      renumbered[v] = static_cast<uint32_t>(insidePositions.size());
+      insidePositions.push_back(positions[v]);
+    }
+  for (size_t i = 0; i < indices.size(); i += 3)
+    if (renumbered[indices[i]] != ~0u && renumbered[indices[i + 1]] != ~0u &&
+        renumbered[indices[i + 2]] != ~0u)
+      for (int k = 0; k < 3; ++k)
+        insideIndices.push_back(renumbered[indices[i + k]]);
+  DrawCall d = all;
+  d.positions = insidePositions;
+  d.indices = insideIndices;
+  const uint32_t triangles = static_cast<uint32_t>(insideIndices.size() / 3);
+  REQUIRE(triangles > 1000);
+  const TileGrid grid = makeTileGrid(64, 1024, 768);
+  const size_t tiles = size_t(grid.tilesX) * grid.tilesY;
+  for (bool cull : {false, true}) {
+    d.state.cullBackFaces = cull;
+    for (Isa isa : supportedIsas()) {
+      TransformedVertices tv;
+      REQUIRE(transform(d, isa, tv) == 0);
+      for (uint32_t first : {0u, 3u})
+        for (uint32_t count : {5u, 16u, triangles - first}) {
+          CAPTURE(toString(isa), cull, first, count);
+          auto run = [&](uint32_t outcodesOr, std::vector<TriangleSetup>& out, ChunkBins& bins,
+                         ClipSetupCounts& counts) {
+            tv.outcodesOr = outcodesOr;
+            ClipOutput clipped;
+            bins.reset(tiles);
+            const uint32_t n = kernels(isa).clipSetupTriangles(d, tv, vp, first, first + count,
+                                                               grid, clipped, out, bins, counts);
+            REQUIRE(clipped.needClipping == 0);
+            return n;
+          };
+          std::vector<TriangleSetup> want, got;
+          ChunkBins wantBins, gotBins;
+          ClipSetupCounts wantCounts, gotCounts;
+          const uint32_t wantN = run(~0u, want, wantBins, wantCounts); // outcodes read
+          const uint32_t gotN = run(0u, got, gotBins, gotCounts);
+          if (count == triangles - first) {
+            REQUIRE(wantN > count / 8);
+            REQUIRE(wantCounts.setup.culled > (cull ? count / 4 : 0));
+          }
+          REQUIRE(gotN == wantN);
+          REQUIRE(gotCounts.afterClip == count);
+          REQUIRE(wantCounts.afterClip == count);
+          REQUIRE(gotCounts.setup.culled == wantCounts.setup.culled);
+          REQUIRE(gotBins.pairs == wantBins.pairs);
+          REQUIRE(gotBins.first == wantBins.first);
+          for (uint32_t i = 0; i < gotN; ++i) {
+            CAPTURE(i);
+            REQUIRE(sameRecord(got[i], want[i]));
+          }
+        }
+    }
+  }
 }
 
 TEST_CASE("the fused clip and setup kernels report the first index out of range, as the clipper",
