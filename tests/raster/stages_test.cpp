@@ -349,6 +349,13 @@ bool sameRecord(const TriangleSetup& a, const TriangleSetup& b) {
   return same;
 }
 
+// Uniform in [-r, r], from a test's generator.
+struct Around {
+  std::mt19937& rng;
+  std::uniform_real_distribution<float> unit{0.0f, 1.0f};
+  float operator()(float r) { return (2.0f * unit(rng) - 1.0f) * r; }
+};
+
 } // namespace
 
 TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's records, bins "
@@ -358,8 +365,7 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
   // facings, ones across the guard band, near, far and a user plane (clipped, in every lane
   // position), ones wholly outside, shared vertices and a vertex that is not finite.
   std::mt19937 rng(11);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
+  Around around{rng};
   DrawCall d;
   std::vector<glm::vec3> positions;
   std::vector<uint32_t> indices;
@@ -483,8 +489,7 @@ TEST_CASE("the fused clip and setup kernels give the same records when told that
   // vertices, only those whose vertices are inside every plane kept: then the vertex stage's OR of
   // the outcodes is 0, and the fused kernel reads no outcode.
   std::mt19937 rng(5);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
+  Around around{rng};
   DrawCall all;
   all.clipFromObject = slantedPerspective();
   all.eyeFromObject = glm::dmat4(1.0);
@@ -614,8 +619,7 @@ TEST_CASE("the rasterise kernel compiled for the common state draws what the one
   // to a few pixels (the small path) and of tens (the block path), overlapping, and some drawn
   // twice, so that a tie at equal depth decides which primitive id stays.
   std::mt19937 rng(5);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  auto around = [&](float r) { return (2.0f * unit(rng) - 1.0f) * r; };
+  Around around{rng};
   std::vector<glm::vec3> positions, normals;
   std::vector<uint32_t> indices;
   for (int t = 0; t < 3000; ++t) {
