@@ -278,9 +278,11 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   // front, and the others take from the back, so the stage ends on small chunks: with chunks all of
   // one size, the thread still at work when the other ran out went on for 40 to 54 us on average
   // (docs/benchmarks.md, the ninth sitting).
-  uint64_t total = 0;
-  for (const DrawCall& d : draws)
-    total += d.indices.size() / 3;
+  // Where each draw's triangles start among all of them, and their total.
+  std::vector<uint64_t> drawStart(draws.size() + 1, 0);
+  for (size_t d = 0; d < draws.size(); ++d)
+    drawStart[d + 1] = drawStart[d] + draws[d].indices.size() / 3;
+  const uint64_t total = drawStart.back();
   const size_t k = std::max<size_t>(
       1, std::min<uint64_t>(static_cast<uint64_t>(arena.max_concurrency()), total));
   const std::vector<uint64_t> cut = k > 1 && chunkTimes.total == total
@@ -331,13 +333,8 @@ void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detai
   chunkTimes.total = total;
   chunkTimes.end.resize(nChunks);
   chunkTimes.ns.resize(nChunks);
-  {
-    std::vector<uint64_t> drawStart(draws.size() + 1, 0);
-    for (size_t d = 0; d < draws.size(); ++d)
-      drawStart[d + 1] = drawStart[d] + draws[d].indices.size() / 3;
-    for (size_t c = 0; c < nChunks; ++c)
-      chunkTimes.end[c] = drawStart[chunks[c].draw] + chunks[c].last;
-  }
+  for (size_t c = 0; c < nChunks; ++c)
+    chunkTimes.end[c] = drawStart[chunks[c].draw] + chunks[c].last;
   detail::forEachAffine(shares, [&](size_t c) {
     const auto t0 = Clock::now();
     task(taskMs, c, [&] {

@@ -412,7 +412,6 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
       tv.clip.resize(n);
       tv.planeDistances.resize(n * static_cast<size_t>(userPlaneCount(planes)));
       tv.outcodes.resize(n);
-      tv.outcodes.resize(n);
       tv.projected.resize(n);
       kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
       // Every start of a short run of triangles (partial lane groups of every size), then all.
