@@ -44,6 +44,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
+find_package(meshoptimizer REQUIRED)
 find_package(ZLIB REQUIRED)
 include(cmake/rtbDeps.cmake)
 

@@ -39,7 +39,7 @@ target_include_directories(scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE
 target_link_libraries(scene
   PUBLIC projection raster glm::glm
   PRIVATE $<BUILD_INTERFACE:rtb_options> fmt::fmt PkgConfig::OpenImageIO TBB::tbb rtb_deps::openvdb
-          rtb_deps::teem ZLIB::ZLIB OpenMeshCore OpenMeshTools)
+          rtb_deps::teem ZLIB::ZLIB OpenMeshCore OpenMeshTools meshoptimizer::meshoptimizer)
 # Results depend on it (docs/conventions.md, "Floating point"): code built against the
 # library's headers gets it too.
 target_compile_options(scene PUBLIC -ffp-contract=off)

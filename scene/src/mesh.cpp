@@ -3,8 +3,10 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include <fmt/format.h>
+#include <meshoptimizer.h>
 
 #include <projection/errors.h>
 #include <projection/input.h>
@@ -56,6 +58,28 @@ void orderVerticesByFirstUse(Mesh& mesh) {
   }
   mesh.positions = std::move(positions);
   mesh.normals = std::move(normals);
+}
+
+void orderTrianglesInClusters(Mesh& mesh) {
+  if (mesh.indices.empty())
+    return;
+  const size_t bound =
+      meshopt_buildMeshletsBound(mesh.indices.size(), kClusterVertices, kClusterTriangles);
+  std::vector<meshopt_Meshlet> clusters(bound);
+  std::vector<unsigned int> vertices(bound * kClusterVertices);
+  std::vector<unsigned char> corners(bound * kClusterTriangles * 3);
+  clusters.resize(meshopt_buildMeshlets(
+      clusters.data(), vertices.data(), corners.data(), mesh.indices.data(), mesh.indices.size(),
+      &mesh.positions[0].x, mesh.positions.size(), sizeof(glm::vec3), kClusterVertices,
+      kClusterTriangles, kClusterConeWeight));
+  std::vector<uint32_t> indices;
+  indices.reserve(mesh.indices.size());
+  for (const meshopt_Meshlet& c : clusters)
+    for (size_t k = 0; k < size_t(c.triangle_count) * 3; ++k)
+      indices.push_back(vertices[c.vertex_offset + corners[c.triangle_offset + k]]);
+  if (indices.size() != mesh.indices.size()) // every triangle in exactly one cluster
+    throw std::logic_error("orderTrianglesInClusters: the clusters lost triangles");
+  mesh.indices = std::move(indices);
 }
 
 void computeNormals(Mesh& m) {

@@ -41,8 +41,9 @@ uint64_t shareOf(const PhantomObjectInfo& info, uint64_t total) {
 // it (missing, short, another version, a bad hash) and the phantom is built again.
 constexpr char kCacheMagic[] = "rtb phantom cache\n";
 // What the cache holds besides the scan's version: 2 added the linen's progressive chain, 3 the
-// silhouettes at 4 x 4 samples a texel, 4 the meshes' vertices in first-use order.
-constexpr uint32_t kCacheFormat = 4;
+// silhouettes at 4 x 4 samples a texel, 4 the meshes' vertices in first-use order, 5 their
+// triangles in clusters.
+constexpr uint32_t kCacheFormat = 5;
 
 uint64_t fnv1a(const char* p, size_t n) {
   uint64_t h = 1469598103934665603ull;
@@ -287,7 +288,8 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
   }
   for (int o = 0; o < kPhantomObjects; ++o) {
     r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
-    orderVerticesByFirstUse(ph.meshes[o]); // before anything refers to the vertices
+    orderTrianglesInClusters(ph.meshes[o]); // before anything refers to the triangles
+    orderVerticesByFirstUse(ph.meshes[o]);  // or the vertices
   }
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();

@@ -104,6 +104,56 @@ TEST_CASE("the icosphere and the placement rule", "[scene][mesh]") {
   REQUIRE(std::abs((hi.x - lo.x) - 0.9 * sp.viewing.width) < 1e-3);
 }
 
+TEST_CASE("triangles in clusters: the same triangles, corners in order, neighbours together",
+          "[scene][mesh]") {
+  // An icosphere's triangles in a scrambled order: lane groups of 8 in a row that all face one
+  // way, seen along z, are then rare.
+  scene::Mesh sphere = scene::icosphere(5);
+  const size_t n = sphere.triangles();
+  std::vector<std::array<uint32_t, 3>> tris(n);
+  for (size_t t = 0; t < n; ++t)
+    tris[t] = {sphere.indices[3 * t], sphere.indices[3 * t + 1], sphere.indices[3 * t + 2]};
+  for (size_t t = n - 1; t > 0; --t) // a fixed shuffle
+    std::swap(tris[t], tris[(t * 2654435761u) % (t + 1)]);
+  for (size_t t = 0; t < n; ++t)
+    std::copy(tris[t].begin(), tris[t].end(), &sphere.indices[3 * t]);
+  auto groupsFacingOneWay = [](const scene::Mesh& m) {
+    size_t uniform = 0;
+    for (size_t g = 0; g + 8 <= m.triangles(); g += 8) {
+      int towards = 0;
+      for (size_t t = g; t < g + 8; ++t) {
+        const glm::vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+                        c = m.positions[m.indices[3 * t + 2]];
+        towards += glm::cross(b - a, c - a).z > 0.0f;
+      }
+      uniform += towards == 0 || towards == 8;
+    }
+    return static_cast<double>(uniform) / static_cast<double>(m.triangles() / 8);
+  };
+  const double before = groupsFacingOneWay(sphere);
+  scene::Mesh clustered = sphere;
+  scene::orderTrianglesInClusters(clustered);
+  REQUIRE(clustered.positions == sphere.positions); // the vertices untouched
+  REQUIRE(clustered.normals == sphere.normals);
+  // The same triangles, each with its corners in the same order (the winding and the first
+  // corner kept), each once.
+  std::vector<std::array<uint32_t, 3>> after(n);
+  for (size_t t = 0; t < n; ++t)
+    after[t] = {clustered.indices[3 * t], clustered.indices[3 * t + 1],
+                clustered.indices[3 * t + 2]};
+  std::sort(tris.begin(), tris.end());
+  std::sort(after.begin(), after.end());
+  REQUIRE(after == tris);
+  const double clusteredUniform = groupsFacingOneWay(clustered);
+  INFO("groups of 8 facing one way: scrambled " << before << ", in clusters " << clusteredUniform);
+  REQUIRE(before < 0.05);
+  REQUIRE(clusteredUniform > 0.85);
+
+  scene::Mesh none;
+  scene::orderTrianglesInClusters(none); // no triangles: nothing to do
+  REQUIRE(none.indices.empty());
+}
+
 TEST_CASE("robust loading: every bad mesh names the file and the line", "[scene][mesh]") {
   struct Case {
     const char* what;

@@ -77,6 +77,21 @@ struct EdgeContext {
   uint32_t a, b; // the edge's vertices: triangles that share one are not crossings
 };
 
+// Whether the segment from p to q meets the triangle (A, B, C), its ends and edges included, in
+// double precision (Moeller and Trumbore's test, without a tolerance).
+bool segmentMeetsTriangle(glm::dvec3 p, glm::dvec3 q, glm::dvec3 A, glm::dvec3 B, glm::dvec3 C) {
+  const glm::dvec3 d = q - p, e1 = B - A, e2 = C - A, s = glm::cross(d, e2);
+  const double det = glm::dot(e1, s);
+  if (det == 0.0)
+    return false; // parallel to the triangle's plane
+  const glm::dvec3 o = p - A, r = glm::cross(o, e1);
+  const double u = glm::dot(o, s) / det, v = glm::dot(d, r) / det, t = glm::dot(e2, r) / det;
+  return u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t >= 0.0 && t <= 1.0;
+}
+
+// Embree's hits are candidates: a triangle that shares a vertex with the edge is not a crossing,
+// and a hit the exact test above does not confirm is none either. (Embree's single-precision
+// test reported one, at t = 0, on a ray that starts in a triangle's plane outside it.)
 void skipNeighbours(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const EdgeContext*>(args->context);
   const uint32_t prim = RTCHitN_primID(args->hit, args->N, 0);
@@ -84,6 +99,10 @@ void skipNeighbours(const RTCFilterFunctionNArguments* args) {
   for (int k = 0; k < 3; ++k)
     if (t[k] == c->a || t[k] == c->b)
       args->valid[0] = 0;
+  const std::vector<glm::vec3>& at = c->mesh->positions;
+  if (args->valid[0] != 0 &&
+      !segmentMeetsTriangle(at[c->a], at[c->b], at[t[0]], at[t[1]], at[t[2]]))
+    args->valid[0] = 0;
 }
 
 // Edges of the mesh that cross one of its triangles (not one of their own).

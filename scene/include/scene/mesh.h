@@ -55,6 +55,21 @@ void computeNormals(Mesh& mesh);
 // faster so (docs/benchmarks.md).
 void orderVerticesByFirstUse(Mesh& mesh);
 
+// The most triangles and vertices of a cluster in orderTrianglesInClusters, and the weight it
+// gives to like facing against compactness (meshoptimizer's cone weight, in [0, 1]).
+inline constexpr size_t kClusterTriangles = 128;
+inline constexpr size_t kClusterVertices = 255;
+inline constexpr float kClusterConeWeight = 0.5f;
+
+// Reorders the triangles into clusters, one after another, each of at most kClusterTriangles
+// triangles over at most kClusterVertices vertices, grown from neighbours that face alike
+// (meshoptimizer's meshlet builder). Each triangle keeps its corners in their order; the
+// vertices are not touched (orderVerticesByFirstUse after it, for their order). A cluster is
+// drawn by a run of lanes of triangles that face alike and lie close together: with back faces
+// culled, whole lane groups are dropped after the facing test, and the tiles' records come from
+// fewer, nearer places (docs/benchmarks.md, the eleventh sitting).
+void orderTrianglesInClusters(Mesh& mesh);
+
 // The unit sphere as a subdivided icosahedron: 20 * 4^subdivisions triangles.
 Mesh icosphere(int subdivisions);
 
