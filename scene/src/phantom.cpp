@@ -286,11 +286,14 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
     });
     r.decimateSeconds += secondsSince(t);
   }
-  for (int o = 0; o < kPhantomObjects; ++o) {
+  for (int o = 0; o < kPhantomObjects; ++o)
     r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
-    orderTrianglesInClusters(ph.meshes[o]); // before anything refers to the triangles
-    orderVerticesByFirstUse(ph.meshes[o]);  // or the vertices
-  }
+  // The order drawn, before anything refers to the triangles or the vertices; each object on its
+  // own (the meshlet builder takes about 0.7 s a million triangles).
+  tbb::parallel_for(0, kPhantomObjects, [&](int o) {
+    orderTrianglesInClusters(ph.meshes[o]);
+    orderVerticesByFirstUse(ph.meshes[o]);
+  });
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();
   ph.photographs = takePhotographs(outer, photoCameras(), kPhotoGutter, &ph.silhouettes);

@@ -92,7 +92,7 @@ bool segmentMeetsTriangle(glm::dvec3 p, glm::dvec3 q, glm::dvec3 A, glm::dvec3 B
 // Embree's hits are candidates: a triangle that shares a vertex with the edge is not a crossing,
 // and a hit the exact test above does not confirm is none either. (Embree's single-precision
 // test reported one, at t = 0, on a ray that starts in a triangle's plane outside it.)
-void skipNeighbours(const RTCFilterFunctionNArguments* args) {
+void keepConfirmedCrossings(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const EdgeContext*>(args->context);
   const uint32_t prim = RTCHitN_primID(args->hit, args->N, 0);
   const uint32_t* t = &c->mesh->indices[3 * size_t(prim)];
@@ -116,7 +116,7 @@ size_t selfCrossings(const Mesh& m) {
         continue; // each edge once
       EdgeContext c;
       rtcInitIntersectContext(&c.ctx);
-      c.ctx.filter = skipNeighbours;
+      c.ctx.filter = keepConfirmedCrossings;
       c.mesh = &m, c.a = a, c.b = b;
       const glm::vec3 d = m.positions[b] - m.positions[a];
       RTCRay r{};
