@@ -139,6 +139,11 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
   const bool writeDepth = m.writeDepth();
   const VI prim = hn::Set(di, static_cast<int32_t>(in.primitiveId));
   const VI iota = hn::Iota(di, 0);
+  // A flat colour is the same in every lane group: packed once for the triangle, not per group.
+  const bool flat = m.shading() == Shading::Flat;
+  const auto flatColor =
+      flat ? shadePixels<kCommon>(d, t, in, hn::Zero(d), hn::Zero(d)) : hn::Zero(du);
+  auto shade = [&](V x, V y) { return flat ? flatColor : shadePixels<kCommon>(d, t, in, x, y); };
   uint64_t written = 0;
 
   for (int by = y0 & ~(kBlockSize - 1); by < y1; by += kBlockSize)
@@ -209,10 +214,9 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
         if (m.blend() == Blend::None) {
           hn::BlendedStore(hn::BitCast(du, prim), umask, du, primOut + p);
           if (m.colorWrite())
-            hn::BlendedStore(shadePixels<kCommon>(d, t, in, x, y), umask, du, color + p);
+            hn::BlendedStore(shade(x, y), umask, du, color + p);
         } else if (m.colorWrite()) {
-          const auto blended = blendPixels(d, m.blend(), shadePixels<kCommon>(d, t, in, x, y),
-                                           hn::LoadU(du, color + p));
+          const auto blended = blendPixels(d, m.blend(), shade(x, y), hn::LoadU(du, color + p));
           hn::BlendedStore(blended, umask, du, color + p);
         }
         written += hn::CountTrue(d, fmask);

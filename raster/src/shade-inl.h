@@ -187,20 +187,39 @@ HWY_INLINE Rgba<D> sampleTexture(D d, const TriangleSetup& t, const ShadeInputs&
   return c;
 }
 
-// RGBA in 0..255 to packed RGBA8, rounding to nearest: floor(x + 0.5) of the clamped value. That
-// integer f (0..255) is turned into bits by adding 2^23, which is exact and leaves f in the low
-// mantissa bits, instead of by ConvertTo, whose fix-up for values beyond int32 costs four
-// operations per channel on AVX-512 for values that never get there.
+// One channel in 0..255 (clamped) to its byte, rounding to nearest: floor(x + 0.5). On x86 the
+// sum (0.5 to 255.5) is converted by truncation, which is floor for it, in one instruction
+// (Highway's ConvertTo adds a fix-up for values beyond int32 that never come here: four operations
+// on AVX-512); elsewhere floor's integer f is turned into bits by adding 2^23, which is exact and
+// leaves f in the low mantissa bits. The same bits either way.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> packColor(D d, const Rgba<D>& c) {
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> channelByte(D d, V x) {
   const hn::RebindToUnsigned<D> du;
-  auto channel = [&](V x) {
-    const V clamped = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 255.0f)); // never NaN
-    const V f = hn::Floor(hn::Add(clamped, hn::Set(d, 0.5f)));
-    return hn::And(hn::BitCast(du, hn::Add(f, hn::Set(d, 8388608.0f))), hn::Set(du, 0x1FFu));
-  };
-  return hn::Or(hn::Or(channel(c.r), hn::ShiftLeft<8>(channel(c.g))),
-                hn::Or(hn::ShiftLeft<16>(channel(c.b)), hn::ShiftLeft<24>(channel(c.a))));
+  const V clamped = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 255.0f)); // never NaN
+  const V sum = hn::Add(clamped, hn::Set(d, 0.5f));
+  constexpr size_t kBytes = sizeof(hn::TFromD<D>) * hn::MaxLanes(d);
+#if HWY_TARGET == HWY_AVX3
+  if constexpr (kBytes == 64)
+    return hn::Vec<decltype(du)>{_mm512_cvttps_epi32(sum.raw)};
+#endif
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX2
+  if constexpr (kBytes == 32)
+    return hn::Vec<decltype(du)>{_mm256_cvttps_epi32(sum.raw)};
+#endif
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
+  if constexpr (kBytes == 16)
+    return hn::Vec<decltype(du)>{_mm_cvttps_epi32(sum.raw)};
+#endif
+  return hn::And(hn::BitCast(du, hn::Add(hn::Floor(sum), hn::Set(d, 8388608.0f))),
+                 hn::Set(du, 0x1FFu));
+}
+
+// RGBA in 0..255 to packed RGBA8, each channel rounded to nearest.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> packColor(D d, const Rgba<D>& c) {
+  return hn::Or(
+      hn::Or(channelByte(d, c.r), hn::ShiftLeft<8>(channelByte(d, c.g))),
+      hn::Or(hn::ShiftLeft<16>(channelByte(d, c.b)), hn::ShiftLeft<24>(channelByte(d, c.a))));
 }
 
 // The colour of the lanes' pixels, packed (kCommon: see Modes).
