@@ -27,6 +27,15 @@ HWY_INLINE uint64_t maskBits(D d, hn::Mask<D> m) {
   return bits;
 }
 
+// The inverse of maskBits: lane i set where bit i is.
+template <class D>
+HWY_INLINE hn::Mask<D> maskOf(D d, uint64_t bits) {
+  uint8_t bytes[8];
+  for (int b = 0; b < 8; ++b)
+    bytes[b] = static_cast<uint8_t>(bits >> (8 * b));
+  return hn::LoadMaskBits(d, bytes);
+}
+
 } // namespace raster::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

@@ -358,6 +358,38 @@ struct Around {
 
 } // namespace
 
+namespace {
+
+// Holds every ISA's fused clip and setup kernel, on triangles [first, first + count) of d, to the
+// plain clipper's and setup's records, bins and counts (part, want, wantN, wantBins, wantCounts).
+void requireFusedAsPlain(const DrawCall& d, const TransformedVertices& tv, const Viewport& vp,
+                         const TileGrid& grid, uint32_t first, uint32_t count,
+                         const ClipOutput& part, const std::vector<TriangleSetup>& want,
+                         uint32_t wantN, const ChunkBins& wantBins, const SetupCounts& wantCounts) {
+  for (Isa isa : supportedIsas()) {
+    CAPTURE(toString(isa));
+    ClipOutput clipped;
+    std::vector<TriangleSetup> got;
+    ChunkBins gotBins;
+    gotBins.reset(size_t(grid.tilesX) * grid.tilesY);
+    ClipSetupCounts gotCounts;
+    const uint32_t gotN = kernels(isa).clipSetupTriangles(d, tv, vp, first, first + count, grid,
+                                                          clipped, got, gotBins, gotCounts);
+    REQUIRE(gotN == wantN);
+    REQUIRE(gotCounts.afterClip == part.refs.size());
+    REQUIRE(clipped.needClipping == part.needClipping);
+    REQUIRE(gotCounts.setup.culled == wantCounts.culled);
+    REQUIRE(gotBins.pairs == wantBins.pairs);
+    REQUIRE(gotBins.first == wantBins.first); // each tile's count, kept as binned
+    for (uint32_t i = 0; i < gotN; ++i) {
+      CAPTURE(i);
+      REQUIRE(sameRecord(got[i], want[i]));
+    }
+  }
+}
+
+} // namespace
+
 TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's records, bins "
           "and counts bit for bit",
           "[raster][isa]") {
@@ -457,28 +489,103 @@ TEST_CASE("the fused clip and setup kernels give the plain clipper's and setup's
               for (int k = 0; k < 3; ++k)
                 REQUIRE(want[r].idx[k] == d.indices[3 * size_t(want[r].triangle) + k]);
           }
-          for (Isa isa : supportedIsas()) {
-            CAPTURE(toString(isa), planes, cull, first, count);
-            ClipOutput clipped;
-            std::vector<TriangleSetup> got;
-            ChunkBins gotBins;
-            gotBins.reset(tiles);
-            ClipSetupCounts gotCounts;
-            const uint32_t gotN = kernels(isa).clipSetupTriangles(
-                d, tv, vp, first, first + count, grid, clipped, got, gotBins, gotCounts);
-            REQUIRE(gotN == wantN);
-            REQUIRE(gotCounts.afterClip == part.refs.size());
-            REQUIRE(clipped.needClipping == part.needClipping);
-            REQUIRE(gotCounts.setup.culled == wantCounts.culled);
-            REQUIRE(gotBins.pairs == wantBins.pairs);
-            REQUIRE(gotBins.first == wantBins.first); // each tile's count, kept as binned
-            for (uint32_t i = 0; i < gotN; ++i) {
-              CAPTURE(i);
-              REQUIRE(sameRecord(got[i], want[i]));
-            }
-          }
+          CAPTURE(planes, cull, first, count);
+          requireFusedAsPlain(d, tv, vp, grid, first, count, part, want, wantN, wantBins,
+                              wantCounts);
         }
     }
+}
+
+TEST_CASE("the fused kernels clip triangles that one user plane alone cuts as the clipper does, "
+          "ties and corners on the plane included",
+          "[raster][isa]") {
+  // The plane z = 1/4 (exact distances: z - 1/4 for z a multiple of 1/64). Corners on the plane,
+  // pairs at equal distances on either side (the clipper's tie, broken by its lexicographic
+  // order), and ones at any distance; one corner inside or two (a triangle or a quad), both
+  // facings, in every lane position; with a second plane enabled that cuts none of them, and
+  // some triangles that both planes cut.
+  std::mt19937 rng(23);
+  Around around{rng};
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  const float steps[] = {0.25f, 0.25f + 1 / 64.0f, 0.25f - 1 / 64.0f, 0.25f + 3 / 64.0f,
+                         0.25f - 3 / 64.0f};
+  for (int t = 0; t < 4000; ++t) {
+    const glm::vec3 c(around(1.0f), around(0.8f), 0.25f);
+    const float r = t % 3 == 0 ? 0.004f : 0.06f;
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3 p = c + glm::vec3(around(r), around(r), 0.0f);
+      p.z = rng() % 3 == 0 ? 0.25f + around(0.1f) : steps[rng() % 5];
+      if (t % 97 == 0)
+        p.x = 5.0f; // outside the guard band too
+      positions.push_back(p);
+      indices.push_back(static_cast<uint32_t>(positions.size() - 1));
+    }
+  }
+  DrawCall d;
+  d.positions = positions;
+  d.indices = indices;
+  d.clipFromObject = slantedPerspective();
+  d.eyeFromObject = glm::dmat4(1.0);
+  d.clipPlanes[0] = {0.0, 1.0, 0.0, 3.0}; // y >= -3: cuts none
+  d.clipPlanes[1] = {0.0, 0.0, 1.0, -0.25};
+  d.clipPlaneMask = 0b11;
+  const Viewport vp = makeViewport(1024, 768);
+  const TileGrid grid = makeTileGrid(64, 1024, 768);
+  const uint32_t triangles = static_cast<uint32_t>(indices.size() / 3);
+  TransformedVertices tv;
+  const size_t n = positions.size();
+  tv.clip.resize(n);
+  tv.planeDistances.resize(n * 2);
+  tv.outcodes.resize(n);
+  tv.projected.resize(n);
+  kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
+  // Which the set holds: triangles that the plane alone cuts, with one corner inside and with two,
+  // with a corner on it, and with an edge whose ends are equally far from it.
+  size_t alone = 0, oneInside = 0, twoInside = 0, onPlane = 0, ties = 0;
+  for (uint32_t t = 0; t < triangles; ++t) {
+    uint32_t any = 0, all = ~0u;
+    int inside = 0;
+    bool on = false, tie = false;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t i = indices[3 * t + k], j = indices[3 * t + (k + 1) % 3];
+      any |= tv.outcodes[i];
+      all &= tv.outcodes[i];
+      const float di = tv.planeDistances[n + i], dj = tv.planeDistances[n + j];
+      inside += di >= 0.0f;
+      on |= di == 0.0f;
+      tie |= (di >= 0.0f) != (dj >= 0.0f) && std::abs(di) == std::abs(dj);
+    }
+    if (any != 1u << (kFirstUserPlane + 1) || all != 0)
+      continue;
+    ++alone;
+    oneInside += inside == 1;
+    twoInside += inside == 2;
+    onPlane += on;
+    ties += tie;
+  }
+  CAPTURE(alone, oneInside, twoInside, onPlane, ties);
+  REQUIRE(oneInside > 300);
+  REQUIRE(twoInside > 300);
+  REQUIRE(onPlane > 100);
+  REQUIRE(ties > 100);
+  for (bool cull : {false, true}) {
+    d.state.cullBackFaces = cull;
+    for (uint32_t first : {0u, 3u})
+      for (uint32_t count : {5u, 11u, triangles - first}) {
+        CAPTURE(cull, first, count);
+        ClipOutput part;
+        clipTriangles(d, tv, vp, first, first + count, part);
+        std::vector<TriangleSetup> want;
+        ChunkBins wantBins;
+        wantBins.reset(size_t(grid.tilesX) * grid.tilesY);
+        SetupCounts wantCounts;
+        const uint32_t wantN = setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
+        if (count == triangles - first)
+          REQUIRE(wantN > count / 4);
+        requireFusedAsPlain(d, tv, vp, grid, first, count, part, want, wantN, wantBins, wantCounts);
+      }
+  }
 }
 
 TEST_CASE("the fused clip and setup kernels give the same records when told that no vertex is "
