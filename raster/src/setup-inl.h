@@ -61,7 +61,7 @@ HWY_INLINE void streamRecord(const unsigned char* chunks, size_t chunkStride, si
 }
 
 // The lane bodies below are lambdas, inlined where they are called: not inlined, the lanes'
-// setup passed its vectors through memory, and the paper's scene drew 2.5 % slower on one thread.
+// setup passed its vectors through memory, and the paper's scene drew 2 % slower on one thread.
 #ifndef RASTER_INLINE_LAMBDA
 #define RASTER_INLINE_LAMBDA __attribute__((always_inline))
 #endif

@@ -197,16 +197,16 @@ HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> channelByte(D d, V x) {
   const hn::RebindToUnsigned<D> du;
   const V clamped = hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 255.0f)); // never NaN
   const V sum = hn::Add(clamped, hn::Set(d, 0.5f));
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
   constexpr size_t kBytes = sizeof(hn::TFromD<D>) * hn::MaxLanes(d);
 #if HWY_TARGET == HWY_AVX3
   if constexpr (kBytes == 64)
     return hn::Vec<decltype(du)>{_mm512_cvttps_epi32(sum.raw)};
 #endif
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX2
+#if HWY_TARGET != HWY_SSE4
   if constexpr (kBytes == 32)
     return hn::Vec<decltype(du)>{_mm256_cvttps_epi32(sum.raw)};
 #endif
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
   if constexpr (kBytes == 16)
     return hn::Vec<decltype(du)>{_mm_cvttps_epi32(sum.raw)};
 #endif
