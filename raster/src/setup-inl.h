@@ -550,6 +550,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       const LaneVertex fanVerticesB[3] = {onlyIn(inB, b0), onlyIn(inB, b1), onlyIn(inB, b2)};
       quadBits = oneBits & maskBits(dd, two);
       clipped.needClipping += static_cast<uint64_t>(std::popcount(oneBits));
+      counts.clippedInLanes += static_cast<uint64_t>(std::popcount(oneBits));
       counts.afterClip += static_cast<uint64_t>(std::popcount(oneBits) + std::popcount(quadBits));
       if (oneBits) {
         keptA = setupFan(oneBits, fanVerticesA, triangles, vi, fanA);

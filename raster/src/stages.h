@@ -287,6 +287,7 @@ using ClipSetupTrianglesFn = uint32_t (*)(const DrawCall& draw, const Transforme
 struct ClipSetupCounts {
   uint64_t afterClip = 0; // the triangles the clipper passes on
   SetupCounts setup;
+  uint64_t clippedInLanes = 0; // submitted triangles the fused kernel clipped in lanes (for tests)
 };
 
 // Sets up one triangle that the clipper made (all but s.triangle); false when it is culled

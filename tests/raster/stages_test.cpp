@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -365,7 +366,8 @@ namespace {
 void requireFusedAsPlain(const DrawCall& d, const TransformedVertices& tv, const Viewport& vp,
                          const TileGrid& grid, uint32_t first, uint32_t count,
                          const ClipOutput& part, const std::vector<TriangleSetup>& want,
-                         uint32_t wantN, const ChunkBins& wantBins, const SetupCounts& wantCounts) {
+                         uint32_t wantN, const ChunkBins& wantBins, const SetupCounts& wantCounts,
+                         std::optional<uint64_t> wantInLanes = std::nullopt) {
   for (Isa isa : supportedIsas()) {
     CAPTURE(toString(isa));
     ClipOutput clipped;
@@ -381,6 +383,8 @@ void requireFusedAsPlain(const DrawCall& d, const TransformedVertices& tv, const
     REQUIRE(gotCounts.setup.culled == wantCounts.culled);
     REQUIRE(gotBins.pairs == wantBins.pairs);
     REQUIRE(gotBins.first == wantBins.first); // each tile's count, kept as binned
+    if (wantInLanes)
+      REQUIRE(gotCounts.clippedInLanes == *wantInLanes);
     for (uint32_t i = 0; i < gotN; ++i) {
       CAPTURE(i);
       REQUIRE(sameRecord(got[i], want[i]));
@@ -542,7 +546,9 @@ TEST_CASE("the fused kernels clip triangles that one user plane alone cuts as th
   kernels(Isa::Scalar).transformVertices(d, vp, 0, n, tv);
   // Which the set holds: triangles that the plane alone cuts, with one corner inside and with two,
   // with a corner on it, and with an edge whose ends are equally far from it.
+  // The kernel clips in lanes those that the plane alone cuts and that have no tie.
   size_t alone = 0, oneInside = 0, twoInside = 0, onPlane = 0, ties = 0;
+  std::vector<uint8_t> inLanes(triangles, 0);
   for (uint32_t t = 0; t < triangles; ++t) {
     uint32_t any = 0, all = ~0u;
     int inside = 0;
@@ -563,6 +569,7 @@ TEST_CASE("the fused kernels clip triangles that one user plane alone cuts as th
     twoInside += inside == 2;
     onPlane += on;
     ties += tie;
+    inLanes[t] = !tie;
   }
   CAPTURE(alone, oneInside, twoInside, onPlane, ties);
   REQUIRE(oneInside > 300);
@@ -583,7 +590,10 @@ TEST_CASE("the fused kernels clip triangles that one user plane alone cuts as th
         const uint32_t wantN = setupTriangles(part, d, tv, vp, grid, want, wantBins, wantCounts);
         if (count == triangles - first)
           REQUIRE(wantN > count / 4);
-        requireFusedAsPlain(d, tv, vp, grid, first, count, part, want, wantN, wantBins, wantCounts);
+        const uint64_t wantInLanes = static_cast<uint64_t>(
+            std::count(inLanes.begin() + first, inLanes.begin() + first + count, uint8_t(1)));
+        requireFusedAsPlain(d, tv, vp, grid, first, count, part, want, wantN, wantBins, wantCounts,
+                            wantInLanes);
       }
   }
 }
