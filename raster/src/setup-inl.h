@@ -26,6 +26,7 @@
 
 #include "lanes-inl.h"
 #include "stages.h"
+#include "vertex-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
@@ -346,13 +347,6 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
         },
         triangles, vi, rec);
   };
-  // The snap of toWindow (vertex.cpp), as a double: clamped to +-2^23 sub-pixels, rounded to the
-  // nearest integer, ties to even, by 1.5 * 2^52.
-  auto snapped = [&](VD v) {
-    const VD c = hn::Min(hn::Max(v, hn::Set(dd, -8388608.0)), hn::Set(dd, 8388608.0));
-    const VD shift = hn::Set(dd, kRoundShift);
-    return hn::Sub(hn::Add(c, shift), shift);
-  };
   auto roundToFloat = [&](VD v) { return hn::PromoteTo(dd, hn::DemoteTo(df, v)); };
 
   // No vertex outside a plane (nor of infinite or NaN coordinates): every triangle is inside.
@@ -473,7 +467,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           wc[k][l] = pv.invW;
         }
       }
-      VD d[3], in[3];
+      VD d[3];
       MD inside[3];
       LaneVertex corner[3];
       for (int k = 0; k < 3; ++k) {
@@ -485,7 +479,6 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
                      hn::Load(dd, wc[k]),
                      hn::Set(dd, kCornerBary[k].y),
                      hn::Set(dd, kCornerBary[k].z)};
-        in[k] = hn::IfThenElseZero(inside[k], one);
       }
       // The cut point of edge k -> k + 1 (where its ends are on either side), as intersect and
       // toWindow compute it.
@@ -510,14 +503,11 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
           const VD fb = hn::IfThenElse(fromB, hn::Set(dd, a), hn::Set(dd, b));
           return roundToFloat(hn::Add(na, hn::Mul(t, hn::Sub(fb, na))));
         };
-        const VD invW = hn::Div(one, c[3]);
-        const VD wx = hn::Mul(hn::Add(hn::Mul(c[0], invW), one), hn::Set(dd, 0.5 * vp.width));
-        const VD wy = hn::Mul(hn::Add(hn::Mul(c[1], invW), one), hn::Set(dd, 0.5 * vp.height));
-        const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
-        cut[k] = {snapped(hn::Mul(wx, sub)),
-                  snapped(hn::Mul(wy, sub)),
-                  hn::Mul(hn::Add(hn::Mul(c[2], invW), one), hn::Set(dd, 0.5)),
-                  invW,
+        const auto w = toWindowLanes(dd, c[0], c[1], c[2], c[3], vp);
+        cut[k] = {w.x,
+                  w.y,
+                  w.z,
+                  w.invW,
                   lerpBary(kCornerBary[k].y, kCornerBary[k1].y),
                   lerpBary(kCornerBary[k].z, kCornerBary[k1].z)};
       }
@@ -529,7 +519,7 @@ inline uint32_t clipSetupTrianglesImpl(const DrawCall& draw, const TransformedVe
       //   2: x12 c2 x20        1 2: x01 c1 c2 x20   fans (x01 c1 c2) (x01 c2 x20)
       // Lanes not clipped here get fans of zeros (no area: never candidates).
       const MD in0 = inside[0], in1 = inside[1], in2 = inside[2];
-      const MD two = hn::Gt(hn::Add(hn::Add(in[0], in[1]), in[2]), one);
+      const MD two = hn::Or(hn::And(in0, hn::Or(in1, in2)), hn::And(in1, in2)); // a quad
       const MD only0 = hn::AndNot(in1, hn::AndNot(in2, in0));
       const MD only1 = hn::AndNot(in0, hn::AndNot(in2, in1));
       const MD in01 = hn::AndNot(in2, hn::And(in0, in1));

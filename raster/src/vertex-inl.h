@@ -23,6 +23,35 @@ HWY_BEFORE_NAMESPACE();
 namespace raster::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// A vertex's place in the window, in double lanes: the sub-pixel position snapped (an integer, as
+// a double), the window depth and 1 / w.
+template <class DD>
+struct WindowLanes {
+  hn::Vec<DD> x, y, z, invW;
+};
+
+// toWindow (vertex.cpp) in double lanes, from clip coordinates of single precision (widened): the
+// perspective divide, the viewport transform, and the snap, clamped to +-2^23 sub-pixels and
+// rounded to the nearest integer, ties to even, by 1.5 * 2^52. The vertex stage's and the lane
+// clipper's (setup-inl.h).
+template <class DD, class VD = hn::Vec<DD>>
+HWY_INLINE WindowLanes<DD> toWindowLanes(DD dd, VD cx, VD cy, VD cz, VD cw, const Viewport& vp) {
+  const VD one = hn::Set(dd, 1.0);
+  const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
+  auto snap = [&](VD v) {
+    const VD c = hn::Min(hn::Max(v, hn::Set(dd, -8388608.0)), hn::Set(dd, 8388608.0));
+    const VD shift = hn::Set(dd, kRoundShift);
+    return hn::Sub(hn::Add(c, shift), shift);
+  };
+  WindowLanes<DD> w;
+  w.invW = hn::Div(one, cw);
+  w.x = snap(hn::Mul(hn::Mul(hn::Add(hn::Mul(cx, w.invW), one), hn::Set(dd, 0.5 * vp.width)), sub));
+  w.y =
+      snap(hn::Mul(hn::Mul(hn::Add(hn::Mul(cy, w.invW), one), hn::Set(dd, 0.5 * vp.height)), sub));
+  w.z = hn::Mul(hn::Add(hn::Mul(cz, w.invW), one), hn::Set(dd, 0.5));
+  return w;
+}
+
 inline uint32_t transformVerticesImpl(const DrawCall& draw, const Viewport& vp, size_t first,
                                       size_t last, TransformedVertices& out) {
   const hn::ScalableTag<double> dd;
@@ -57,12 +86,6 @@ inline uint32_t transformVerticesImpl(const DrawCall& draw, const Viewport& vp, 
   };
   auto bit = [&](hn::Mask<decltype(df)> outside, uint32_t b) {
     return hn::IfThenElseZero(hn::RebindMask(du, outside), hn::Set(du, b));
-  };
-  // snap of vertex.cpp: clamp to +-2^23 sub-pixels, round to nearest even by 1.5 * 2^52.
-  auto snap = [&](VD v) {
-    const VD c = hn::Min(hn::Max(v, hn::Set(dd, -8388608.0)), hn::Set(dd, 8388608.0));
-    const VD shift = hn::Set(dd, kRoundShift);
-    return hn::DemoteTo(di, hn::Sub(hn::Add(c, shift), shift));
   };
 
   // One group of N vertices: positions from pos, results to the given places; returns the
@@ -103,20 +126,13 @@ inline uint32_t transformVerticesImpl(const DrawCall& draw, const Viewport& vp, 
     hn::StoreU(code, du, codes);
 
     // toWindow, in double.
-    const VD one = hn::Set(dd, 1.0);
-    const VD invW = hn::Div(one, hn::PromoteTo(dd, cw));
-    const VD wx =
-        hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cx), invW), one), hn::Set(dd, 0.5 * vp.width));
-    const VD wy =
-        hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cy), invW), one), hn::Set(dd, 0.5 * vp.height));
-    const VD wz = hn::Mul(hn::Add(hn::Mul(hn::PromoteTo(dd, cz), invW), one), hn::Set(dd, 0.5));
+    const auto w = toWindowLanes(dd, hn::PromoteTo(dd, cx), hn::PromoteTo(dd, cy),
+                                 hn::PromoteTo(dd, cz), hn::PromoteTo(dd, cw), vp);
     // Valid where the code is 0 (stages.h); nothing reads the other lanes. The records as three
     // 64-bit fields: X and Y, z, 1 / w.
-    const VD sub = hn::Set(dd, static_cast<double>(kSubPixels));
-    auto widen = [&](hn::Vec<decltype(di)> x) { return hn::PromoteTo(du64, hn::BitCast(du, x)); };
-    const VU64 xy =
-        hn::Or(widen(snap(hn::Mul(wx, sub))), hn::ShiftLeft<32>(widen(snap(hn::Mul(wy, sub)))));
-    hn::StoreInterleaved3(xy, hn::BitCast(du64, wz), hn::BitCast(du64, invW), du64,
+    auto widen = [&](VD x) { return hn::PromoteTo(du64, hn::BitCast(du, hn::DemoteTo(di, x))); };
+    const VU64 xy = hn::Or(widen(w.x), hn::ShiftLeft<32>(widen(w.y)));
+    hn::StoreInterleaved3(xy, hn::BitCast(du64, w.z), hn::BitCast(du64, w.invW), du64,
                           reinterpret_cast<uint64_t*>(proj));
     return code;
   };
