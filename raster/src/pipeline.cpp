@@ -109,11 +109,19 @@ struct Rasterizer::Impl {
     }
   }
 
+  // Where the frame's submitted triangles are cut into one share of setup per thread: drawStart[d]
+  // is where draw d's triangles start among all of them (drawStart.back() their total), and cut[s]
+  // where share s starts (clipSetupBin).
+  struct TriangleCuts {
+    std::vector<uint64_t> drawStart, cut;
+  };
+  TriangleCuts triangleCuts(std::span<const DrawCall> draws) const;
+
   // The phases of a frame (drawImpl), each over every draw call, in parallel inside.
   void transformVertices(std::span<const DrawCall> draws, const detail::Viewport& vp,
-                         FrameStats& stats);
+                         const TriangleCuts& cuts, FrameStats& stats);
   void clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
-                    const detail::TileGrid& grid, FrameStats& stats);
+                    const detail::TileGrid& grid, const TriangleCuts& cuts, FrameStats& stats);
   void rasterizeTiles(Framebuffer& fb, std::span<const DrawCall> draws,
                       const detail::TileGrid& grid, const ClearValues* clear, FrameStats& stats);
   // One tile: (clear ->) rasterise -> depth -> shade every triangle binned to it, in
@@ -199,10 +207,11 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
   Impl& m = *impl_;
   m.arena.execute([&] {
     auto t0 = Clock::now();
-    m.transformVertices(draws, vp, stats); // object -> clip -> window, outcodes
+    const Impl::TriangleCuts cuts = m.triangleCuts(draws);
+    m.transformVertices(draws, vp, cuts, stats); // object -> clip -> window, outcodes
     stats.ms.vertex = msSince(t0);
     t0 = Clock::now();
-    m.clipSetupBin(draws, vp, grid, stats); // -> set-up records, binned by tile
+    m.clipSetupBin(draws, vp, grid, cuts, stats); // -> set-up records, binned by tile
     stats.ms.clipSetupBin = msSince(t0);
     t0 = Clock::now();
     m.rasterizeTiles(fb, draws, grid, clear, stats); // -> pixels
@@ -216,15 +225,72 @@ FrameStats Rasterizer::drawImpl(Framebuffer& fb, std::span<const DrawCall> draws
   return stats;
 }
 
+// The submitted triangles of every draw, one after the other, cut into one share per thread: of
+// equal time by the last frame's chunks when it had as many triangles, else of equal counts (the
+// triangles the user planes cut, far slower than the rest, crowd into a few chunks: by count, one
+// share of the paper's scene took 40 to 65 us longer than the other at 2 threads).
+Rasterizer::Impl::TriangleCuts
+Rasterizer::Impl::triangleCuts(std::span<const DrawCall> draws) const {
+  TriangleCuts c;
+  c.drawStart.assign(draws.size() + 1, 0);
+  for (size_t d = 0; d < draws.size(); ++d)
+    c.drawStart[d + 1] = c.drawStart[d] + draws[d].indices.size() / 3;
+  const uint64_t total = c.drawStart.back();
+  const size_t k = std::max<size_t>(
+      1, std::min<uint64_t>(static_cast<uint64_t>(arena.max_concurrency()), total));
+  c.cut = k > 1 && chunkTimes.total == total
+              ? detail::cutsByTime(total, k, chunkTimes.end, chunkTimes.ns)
+              : detail::cutsByTime(total, k, {}, {});
+  return c;
+}
+
+namespace {
+
+// Where a draw's vertices are cut to follow a cut of its triangles at triangle t: one past the
+// highest vertex that the last kCutWindow triangles before t use (at most the draw's vertex
+// count). Its vertices numbered in the order the triangles first use them (the phantom's are,
+// scene::orderVerticesByFirstUse), those are the vertices the triangles before t use first. Only
+// where the work is cut, never what is computed.
+constexpr uint64_t kCutWindow = 32;
+size_t vertexCut(const DrawCall& d, uint64_t t) {
+  const size_t n = d.positions.size();
+  uint32_t most = 0;
+  bool any = false;
+  for (uint64_t i = 3 * (t - std::min(t, kCutWindow)); i < 3 * t; ++i)
+    if (d.indices[i] < n) {
+      most = std::max(most, d.indices[i]);
+      any = true;
+    }
+  return any ? size_t(most) + 1 : 0;
+}
+
+} // namespace
+
 void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
-                                         const detail::Viewport& vp, FrameStats& stats) {
+                                         const detail::Viewport& vp, const TriangleCuts& cuts,
+                                         FrameStats& stats) {
   using namespace detail;
   vertices.resize(draws.size());
   struct VertexChunk {
     uint32_t draw;
     size_t first, last;
   };
+  // Each thread transforms the vertices that its share of setup (cuts) uses first, so that setup
+  // mostly reads vertices its own thread wrote, and the vertex stage writes lines its own thread
+  // read last frame: share s's vertices run from where share s's triangles start. Chunks of
+  // kVerticesPerChunk within a draw, cut where a share starts.
+  const size_t k = cuts.cut.size() - 1;
+  std::vector<std::pair<size_t, size_t>> starts; // (draw, vertex) where shares 1 .. k - 1 start
+  for (size_t sh = 1; sh < k; ++sh) {
+    size_t d = 0;
+    while (d + 1 < draws.size() && cuts.drawStart[d + 1] <= cuts.cut[sh])
+      ++d;
+    starts.push_back({d, vertexCut(draws[d], cuts.cut[sh] - cuts.drawStart[d])});
+  }
   std::vector<VertexChunk> vchunks;
+  Shares shares;
+  shares.start.push_back(0);
+  size_t nextStart = 0;
   for (size_t di = 0; di < draws.size(); ++di) {
     const DrawCall& d = draws[di];
     TransformedVertices& tv = vertices[di];
@@ -235,15 +301,28 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     tv.planeDistances.resize(n * static_cast<size_t>(userPlaneCount(d.clipPlaneMask)));
     tv.outcodes.resize(n);
     tv.projected.resize(n);
-    for (size_t f = 0; f < n; f += kVerticesPerChunk)
-      vchunks.push_back({static_cast<uint32_t>(di), f, std::min(n, f + kVerticesPerChunk)});
+    for (size_t f = 0;;) {
+      for (; nextStart < starts.size() && starts[nextStart] <= std::pair{di, f}; ++nextStart)
+        shares.start.push_back(vchunks.size());
+      if (f >= n)
+        break;
+      size_t last = std::min(n, f + kVerticesPerChunk);
+      if (nextStart < starts.size() && starts[nextStart].first == di) // past f
+        last = std::min(last, starts[nextStart].second);
+      vchunks.push_back({static_cast<uint32_t>(di), f, last});
+      f = last;
+    }
     stats.submitted += d.indices.size() / 3;
   }
+  while (shares.start.size() < k + 1)
+    shares.start.push_back(vchunks.size());
+  shares.items.resize(vchunks.size());
+  std::iota(shares.items.begin(), shares.items.end(), 0u);
   // One parallel loop over the chunks of every draw.
   std::vector<double> taskMs(profile ? vchunks.size() : 0);
   const auto l0 = Clock::now();
   std::vector<uint32_t> chunkOr(vchunks.size());
-  detail::forEachAffine(detail::evenShares(vchunks.size(), arena.max_concurrency()), [&](size_t c) {
+  detail::forEachAffine(shares, [&](size_t c) {
     task(taskMs, c, [&] {
       const VertexChunk& ch = vchunks[c];
       chunkOr[c] =
@@ -263,31 +342,22 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
 // triangle is binned as it is set up, its record streamed to memory (stages.h):
 // bins[chunk] lists indices into setupParts[chunk] by tile.
 void Rasterizer::Impl::clipSetupBin(std::span<const DrawCall> draws, const detail::Viewport& vp,
-                                    const detail::TileGrid& grid, FrameStats& stats) {
+                                    const detail::TileGrid& grid, const TriangleCuts& cuts,
+                                    FrameStats& stats) {
   using namespace detail;
   struct Chunk {
     uint32_t draw, first, last;
   };
-  // The submitted triangles of every draw, one after the other, cut into one share per thread:
-  // of equal time by the last frame's chunks when it had as many triangles, else of equal counts
-  // (the triangles the user planes cut, far slower than the rest, crowd into a few chunks: by
-  // count, one share of the paper's scene took 40 to 65 us longer than the other at 2 threads).
-  // Each share is cut into chunks within one draw, of kTrianglesPerChunk but for the share's last
-  // ones (with more than one share), each half the triangles the share has left, down to
-  // kLeastChunk (a rest below it joins the chunk before). Its thread works through them from the
-  // front, and the others take from the back, so the stage ends on small chunks: with chunks all of
-  // one size, the thread still at work when the other ran out went on for 40 to 54 us on average
-  // (docs/benchmarks.md, the ninth sitting).
-  // Where each draw's triangles start among all of them, and their total.
-  std::vector<uint64_t> drawStart(draws.size() + 1, 0);
-  for (size_t d = 0; d < draws.size(); ++d)
-    drawStart[d + 1] = drawStart[d] + draws[d].indices.size() / 3;
+  // The shares (triangleCuts): each is cut into chunks within one draw, of kTrianglesPerChunk but
+  // for the share's last ones (with more than one share), each half the triangles the share has
+  // left, down to kLeastChunk (a rest below it joins the chunk before). Its thread works through
+  // them from the front, and the others take from the back, so the stage ends on small chunks: with
+  // chunks all of one size, the thread still at work when the other ran out went on for 40 to 54 us
+  // on average (docs/benchmarks.md, the ninth sitting).
+  const std::vector<uint64_t>& drawStart = cuts.drawStart;
+  const std::vector<uint64_t>& cut = cuts.cut;
   const uint64_t total = drawStart.back();
-  const size_t k = std::max<size_t>(
-      1, std::min<uint64_t>(static_cast<uint64_t>(arena.max_concurrency()), total));
-  const std::vector<uint64_t> cut = k > 1 && chunkTimes.total == total
-                                        ? cutsByTime(total, k, chunkTimes.end, chunkTimes.ns)
-                                        : cutsByTime(total, k, {}, {});
+  const size_t k = cut.size() - 1;
   std::vector<Chunk> chunks;
   Shares shares;
   shares.start.push_back(0);

@@ -1,5 +1,6 @@
 // Determinism: every SIMD target, thread count and tile size gives the scalar path's
 // output bit for bit (TESTING.md, test 11 and "Determinism").
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <limits>
@@ -222,6 +223,59 @@ TEST_CASE("a full scene is bit-identical across ISAs, thread counts and tile siz
       }
 }
 
+TEST_CASE("vertices shared out where setup's shares start: the same pixels from draws of any "
+          "shape at any thread count",
+          "[raster][isa]") {
+  // The vertex stage cuts each thread's vertices where its share of setup starts using them
+  // (pipeline.cpp, vertexCut): draws with nothing, with vertices but no triangles, with their
+  // vertices in the reverse of the order their triangles use them, and tiny ones, between the
+  // shares' starts, every vertex still transformed once.
+  const int W = 96, H = 80;
+  const glm::dmat4 m = clipFromWindow(W, H);
+  Mesh mesh;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> x(0.0f, float(W)), y(0.0f, float(H)), z(0.0f, 1.0f);
+  for (int i = 0; i < 5000; ++i) {
+    const glm::vec3 c(x(rng), y(rng), z(rng));
+    mesh.triangle(c, c + glm::vec3(4.0f, 0.5f, 0.1f), c + glm::vec3(1.0f, 3.5f, -0.1f));
+  }
+  mesh.colors.resize(mesh.positions.size());
+  for (size_t i = 0; i < mesh.colors.size(); ++i)
+    mesh.colors[i] = glm::vec4((i % 5) / 4.0f, (i % 3) / 2.0f, (i % 7) / 6.0f, 1.0f);
+  DrawState s;
+  s.shading = Shading::Gouraud;
+  Mesh reversed = mesh; // vertex i is the mesh's n - 1 - i
+  std::reverse(reversed.positions.begin(), reversed.positions.end());
+  std::reverse(reversed.colors.begin(), reversed.colors.end());
+  for (uint32_t& i : reversed.indices)
+    i = static_cast<uint32_t>(mesh.positions.size()) - 1 - i;
+  const size_t half = mesh.indices.size() / 2 / 3 * 3;
+  std::vector<DrawCall> draws(8, mesh.draw(m, s));
+  draws[0] = DrawCall{};                                // nothing at all
+  draws[1].indices = draws[1].indices.subspan(0, half); // the first half of the triangles
+  draws[2].indices = {};                                // vertices, no triangles
+  draws[3] = reversed.draw(m, s);
+  draws[4] = DrawCall{};
+  draws[5].indices = draws[5].indices.subspan(0, 30); // ten triangles
+  draws[6].indices = draws[6].indices.subspan(half);  // the second half
+  draws[7].indices = draws[7].indices.subspan(3 * 1000, 3);
+  for (size_t k = 0; k < draws.size(); ++k)
+    draws[k].primitiveBase = static_cast<uint32_t>(k * 10000);
+  const Render ref = render(W, H, draws, {.isa = Isa::Scalar, .threads = 1, .tileSize = 32});
+  REQUIRE(ref.stats.pixelsShaded > static_cast<uint64_t>(W * H));
+  for (int threads : {2, 3, 4}) {
+    INFO(threads << " threads");
+    Framebuffer fb(W, H);
+    Rasterizer rz({.isa = bestIsa(), .threads = threads, .tileSize = 32});
+    for (int frame = 0; frame < 3; ++frame) { // the first by counts, the next by chunk times
+      fb.clear();
+      const FrameStats st = rz.draw(fb, draws);
+      requireIdentical(ref.fb, fb);
+      REQUIRE(st.pixelsShaded == ref.stats.pixelsShaded);
+    }
+  }
+}
+
 TEST_CASE("profiling a frame changes no pixel and counts the tasks the frame has",
           "[raster][isa]") {
   const int W = 200, H = 152;
@@ -242,7 +296,9 @@ TEST_CASE("profiling a frame changes no pixel and counts the tasks the frame has
     for (const StageProfile& sp : plain.stats.profile)
       CHECK(sp.tasks == 0); // nothing timed inside without the option
     const StageProfile* st = profiled.stats.profile.data();
-    CHECK(st[0].tasks == 7); // 27,000 vertices in chunks of 4096
+    // 27,000 vertices in chunks of 4096; on two threads, cut too where the second share of setup
+    // (below) starts using them: at vertex 13,500, each triangle using three of its own.
+    CHECK(st[0].tasks == (threads == 1 ? 7 : 8));
     // 9,000 triangles in chunks of 4096 on one thread; on two, two shares of 4,500, each in
     // chunks of half the triangles it has left: 2,250, 1,125, 562 and the last 563.
     CHECK(st[1].tasks == (threads == 1 ? 3 : 8));
