@@ -289,10 +289,14 @@ Phantom buildPhantom(const Volume& scan, uint64_t totalTriangles, PhantomReport*
   for (int o = 0; o < kPhantomObjects; ++o)
     r.surfaceSeconds += surfaceS[o], r.decimateSeconds += decimateS[o];
   // The order drawn, before anything refers to the triangles or the vertices; each object on its
-  // own (the meshlet builder takes about 0.7 s a million triangles).
+  // own (the meshlet builder takes about 0.7 s a million triangles). The normals then summed again
+  // in that order, as deserialise sums them for a phantom read from the cache: summed in the
+  // order before, some differed in their last bits, and a phantom built afresh drew other pixels
+  // than the same phantom read back (a million triangles' frame, a fresh build against the cache).
   tbb::parallel_for(0, kPhantomObjects, [&](int o) {
     orderTrianglesInClusters(ph.meshes[o]);
     orderVerticesByFirstUse(ph.meshes[o]);
+    computeNormals(ph.meshes[o]);
   });
   // The photographs, of the full-resolution outer layer; its decimated mesh textured.
   const auto t = std::chrono::steady_clock::now();

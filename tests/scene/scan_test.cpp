@@ -336,7 +336,11 @@ TEST_CASE("the phantom builds from scratch as it is cached, from surfaces well a
     REQUIRE(report.fullTriangles[o] >= 2 * info.paperTriangles);
     REQUIRE(fresh.meshes[o].positions == cached.meshes[o].positions);
     REQUIRE(fresh.meshes[o].indices == cached.meshes[o].indices);
+    // Normals are not cached: a cached phantom's are computed again from the drawn order, and a
+    // fresh one's must be the same bit for bit, or its pictures differ from the cache's.
+    REQUIRE(fresh.meshes[o].normals == cached.meshes[o].normals);
   }
+  REQUIRE(fresh.linenTextured.mesh.normals == cached.linenTextured.mesh.normals);
   REQUIRE(fresh.photographs == cached.photographs);
   REQUIRE(fresh.silhouetteSamples == cached.silhouetteSamples);
   REQUIRE(fresh.linenTextured.uvs == cached.linenTextured.uvs);
