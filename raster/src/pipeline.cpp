@@ -248,9 +248,11 @@ namespace {
 
 // Where a draw's vertices are cut to follow a cut of its triangles at triangle t: one past the
 // highest vertex that the last kCutWindow triangles before t use (at most the draw's vertex
-// count). Its vertices numbered in the order the triangles first use them (the phantom's are,
-// scene::orderVerticesByFirstUse), those are the vertices the triangles before t use first. Only
-// where the work is cut, never what is computed.
+// count; 0 when none of them has an index in range: the clipper reports those). Its vertices
+// numbered in the order the triangles first use them (the phantom's are,
+// scene::orderVerticesByFirstUse), those are the vertices the triangles before t use first; in
+// another order a later cut can fall before an earlier one, which leaves a share empty (its
+// thread then takes the others' chunks). Only where the work is cut, never what is computed.
 constexpr uint64_t kCutWindow = 32;
 size_t vertexCut(const DrawCall& d, uint64_t t) {
   const size_t n = d.positions.size();
@@ -278,10 +280,12 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
   // Each thread transforms the vertices that its share of setup (cuts) uses first, so that setup
   // mostly reads vertices its own thread wrote, and the vertex stage writes lines its own thread
   // read last frame: share s's vertices run from where share s's triangles start. Chunks of
-  // kVerticesPerChunk within a draw, cut where a share starts.
+  // kVerticesPerChunk within a draw, cut where a share starts. With fewer triangles than threads
+  // (fewer setup shares), the chunks are shared out by count instead.
   const size_t k = cuts.cut.size() - 1;
+  const bool followSetup = k == static_cast<size_t>(arena.max_concurrency());
   std::vector<std::pair<size_t, size_t>> starts; // (draw, vertex) where shares 1 .. k - 1 start
-  for (size_t sh = 1; sh < k; ++sh) {
+  for (size_t sh = 1; followSetup && sh < k; ++sh) {
     size_t d = 0;
     while (d + 1 < draws.size() && cuts.drawStart[d + 1] <= cuts.cut[sh])
       ++d;
@@ -314,10 +318,14 @@ void Rasterizer::Impl::transformVertices(std::span<const DrawCall> draws,
     }
     stats.submitted += d.indices.size() / 3;
   }
-  while (shares.start.size() < k + 1)
-    shares.start.push_back(vchunks.size());
-  shares.items.resize(vchunks.size());
-  std::iota(shares.items.begin(), shares.items.end(), 0u);
+  if (followSetup) {
+    while (shares.start.size() < k + 1)
+      shares.start.push_back(vchunks.size());
+    shares.items.resize(vchunks.size());
+    std::iota(shares.items.begin(), shares.items.end(), 0u);
+  } else {
+    shares = evenShares(vchunks.size(), arena.max_concurrency());
+  }
   // One parallel loop over the chunks of every draw.
   std::vector<double> taskMs(profile ? vchunks.size() : 0);
   const auto l0 = Clock::now();

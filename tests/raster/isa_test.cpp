@@ -258,7 +258,9 @@ TEST_CASE("vertices shared out where setup's shares start: the same pixels from 
   draws[4] = DrawCall{};
   draws[5].indices = draws[5].indices.subspan(0, 30); // ten triangles
   draws[6].indices = draws[6].indices.subspan(half);  // the second half
-  draws[7].indices = draws[7].indices.subspan(3 * 1000, 3);
+  // 4,989 triangles: 15,000 in all, so that the first frame's cut by count at 2 and 4 threads
+  // falls at 7,500, where draw 5 starts (after the empty draw 4).
+  draws[7].indices = draws[7].indices.subspan(3 * 11, 3 * 4989);
   for (size_t k = 0; k < draws.size(); ++k)
     draws[k].primitiveBase = static_cast<uint32_t>(k * 10000);
   const Render ref = render(W, H, draws, {.isa = Isa::Scalar, .threads = 1, .tileSize = 32});
@@ -273,6 +275,30 @@ TEST_CASE("vertices shared out where setup's shares start: the same pixels from 
       requireIdentical(ref.fb, fb);
       REQUIRE(st.pixelsShaded == ref.stats.pixelsShaded);
     }
+  }
+  // Fewer triangles than threads: the vertex chunks shared out by count.
+  // Three triangles, the first, the middle and the last, whose vertices lie in three of the
+  // draw's four vertex chunks, after a draw with vertices and no triangles.
+  std::vector<uint32_t> three;
+  for (size_t t : {size_t(0), size_t(2500), size_t(4999)})
+    three.insert(three.end(), &mesh.indices[3 * t], &mesh.indices[3 * t + 3]);
+  std::vector<DrawCall> few = {draws[2], draws[5]};
+  few[1].indices = three;
+  const Render fewRef = render(W, H, few, {.isa = Isa::Scalar, .threads = 1, .tileSize = 32});
+  REQUIRE(fewRef.stats.pixelsShaded > 0);
+  requireIdentical(fewRef.fb,
+                   render(W, H, few, {.isa = bestIsa(), .threads = 4, .tileSize = 32}).fb);
+  // An index out of range among the triangles that place a share's start (at 3 threads the third
+  // share starts at triangle 10,000, draw 6's 2,490th) is still the clipper's error.
+  std::vector<uint32_t> bad(draws[6].indices.begin(), draws[6].indices.end());
+  bad[3 * 2480 + 1] = static_cast<uint32_t>(mesh.positions.size());
+  std::vector<DrawCall> badDraws = draws;
+  badDraws[6].indices = bad;
+  for (int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    Framebuffer fb(W, H);
+    REQUIRE_THROWS_WITH(Rasterizer({.isa = bestIsa(), .threads = threads}).draw(fb, badDraws),
+                        "draw call 6: index 15000 is out of range (15000 vertices)");
   }
 }
 

@@ -329,7 +329,10 @@ TEST_CASE("the phantom builds from scratch as it is cached, from surfaces well a
 #else
   PhantomReport report;
   const Phantom fresh = buildPhantom(scan(), kPaperTriangles, &report);
-  const Phantom cached = makePhantom(kPaperTriangles); // the cache's, or built and written
+  (void)makePhantom(kPaperTriangles); // built and written, if the cache did not have it yet
+  PhantomReport read;
+  const Phantom cached = makePhantom(kPaperTriangles, &read);
+  REQUIRE(read.fromCache); // read back from the cache, not a second build
   for (const PhantomObjectInfo& info : phantomObjects()) {
     const size_t o = size_t(info.object);
     INFO(info.name << ": surface of " << report.fullTriangles[o] << " triangles");
