@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <bit>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +19,7 @@ Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height)
   color_.resize(n);
   depth_.resize(n);
   prim_.resize(n);
+  clean_.resize(static_cast<size_t>(blocksX_) * blocksY_);
   clear();
 }
 
@@ -25,6 +27,18 @@ void Framebuffer::clear(uint32_t rgba, float depth) {
   std::fill(color_.begin(), color_.end(), rgba);
   std::fill(depth_.begin(), depth_.end(), depth);
   std::fill(prim_.begin(), prim_.end(), kNoPrimitive);
+  std::fill(clean_.begin(), clean_.end(), uint8_t(1));
+  detail::FramebufferAccess::setClean(*this, rgba, depth);
 }
+
+namespace detail {
+
+bool FramebufferAccess::cleanAs(const Framebuffer& fb, uint32_t rgba, float depth) {
+  // Bit for bit: a depth of -0 is not a clear to +0, and a NaN clear is a clear to that NaN.
+  return fb.cleanKnown_ && fb.cleanRgba_ == rgba &&
+         std::bit_cast<uint32_t>(fb.cleanDepth_) == std::bit_cast<uint32_t>(depth);
+}
+
+} // namespace detail
 
 } // namespace raster

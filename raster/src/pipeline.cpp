@@ -35,9 +35,20 @@ constexpr size_t kVerticesPerChunk = 4096;
 constexpr uint64_t kClearLoad = 64;
 // Clears the n pixels of the internal arrays from `first` on.
 void fillPixels(Framebuffer& fb, size_t first, size_t n, const ClearValues& clear) {
-  std::fill_n(fb.colorData() + first, n, clear.rgba);
-  std::fill_n(fb.depthData() + first, n, clear.depth);
-  std::fill_n(fb.primData() + first, n, kNoPrimitive);
+  using detail::FramebufferAccess;
+  std::fill_n(FramebufferAccess::color(fb) + first, n, clear.rgba);
+  std::fill_n(FramebufferAccess::depth(fb) + first, n, clear.depth);
+  std::fill_n(FramebufferAccess::prim(fb) + first, n, kNoPrimitive);
+}
+
+// Calls f(block) for every block of the tile, the padding beyond the target's edge included.
+template <class F>
+void forEachBlock(const Framebuffer& fb, const detail::TileGrid& grid, size_t tile, F&& f) {
+  const int blocksPerTile = grid.tileSize / kBlockSize;
+  const int tx = static_cast<int>(tile % grid.tilesX), ty = static_cast<int>(tile / grid.tilesX);
+  for (int by = ty * blocksPerTile; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile); ++by)
+    for (int bx = tx * blocksPerTile; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile); ++bx)
+      f(static_cast<size_t>(by) * fb.blocksX() + bx);
 }
 
 void validate(const DrawCall& d, size_t index) {
@@ -124,11 +135,15 @@ struct Rasterizer::Impl {
                     const detail::TileGrid& grid, const TriangleCuts& cuts, FrameStats& stats);
   void rasterizeTiles(Framebuffer& fb, std::span<const DrawCall> draws,
                       const detail::TileGrid& grid, const ClearValues* clear, FrameStats& stats);
+  // Whether some chunk binned a record to the tile.
+  bool tileHasRecords(size_t tile) const;
   // One tile: (clear ->) rasterise -> depth -> shade every triangle binned to it, in
-  // submission order. Returns the fragments written.
+  // submission order; the blocks it clears are those not already clean to the clear's values
+  // (`reuse`: the framebuffer's clean blocks hold them). Returns the fragments written, and adds
+  // the blocks cleared to `cleared`.
   uint64_t rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
                          const detail::TileGrid& grid, size_t tile, const ClearValues* clear,
-                         const std::vector<glm::vec3>& lights) const;
+                         bool reuse, const std::vector<glm::vec3>& lights, uint64_t& cleared) const;
 };
 
 namespace {
@@ -179,6 +194,9 @@ void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
       fillPixels(fb, static_cast<size_t>(by) * rowPixels, rowPixels, ClearValues{rgba, depth});
     });
   });
+  std::fill_n(detail::FramebufferAccess::clean(fb), size_t(fb.blocksX()) * fb.blocksY(),
+              uint8_t(1));
+  detail::FramebufferAccess::setClean(fb, rgba, depth);
 }
 
 FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
@@ -452,41 +470,76 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   }
   std::vector<double> taskMs(profile ? tiles : 0);
   const auto l0 = Clock::now();
+  // A clear to the values the framebuffer's clean blocks already hold skips those blocks
+  // (docs/raster.md, "Clean blocks").
+  const bool reuse = clear && detail::FramebufferAccess::cleanAs(fb, clear->rgba, clear->depth);
+  const uint8_t* clean = detail::FramebufferAccess::clean(fb);
+  std::vector<uint64_t> cleared(tiles, 0);
   // The tiles shared out by their loads (the records binned to them, and a clear's worth more),
   // each thread's dense tiles first: the stage then ends on light tiles, which the threads share
   // out as they come free, not on one thread still drawing a dense one. On the paper's scene
   // four tiles of 128 pixels hold almost all of the mummy, 0.4 to 0.7 ms each on one core; taken
   // in the tiles' order, one thread finished the stage 35 to 90 us after the other at 2 threads
   // (docs/benchmarks.md, the eighth sitting).
-  std::vector<uint64_t> load(tiles, kClearLoad);
+  std::vector<uint64_t> load(tiles, 0);
+  for (size_t t = 0; t < tiles; ++t) {
+    bool clears = clear != nullptr;
+    if (reuse) {
+      clears = false;
+      forEachBlock(fb, grid, t, [&](size_t b) { clears = clears || !clean[b]; });
+    }
+    load[t] = clears ? kClearLoad : 0;
+  }
   for (size_t c = 0; c < activeChunks; ++c)
     for (size_t t = 0; t < tiles; ++t)
       load[t] += bins[c].tile(t).size();
   detail::forEachAffine(detail::loadShares(load, arena.max_concurrency()), [&](size_t tile) {
-    task(taskMs, tile,
-         [&] { written[tile] = rasterizeTile(fb, draws, grid, tile, clear, lights); });
+    task(taskMs, tile, [&] {
+      written[tile] = rasterizeTile(fb, draws, grid, tile, clear, reuse, lights, cleared[tile]);
+    });
   });
   if (profile)
     summarise(stats.profile[2], taskMs, msSince(l0));
   for (uint64_t w : written)
     stats.pixelsShaded += w;
+  for (uint64_t b : cleared)
+    stats.blocksCleared += b;
+  if (clear) // every block now either holds the clear's values or is marked written
+    detail::FramebufferAccess::setClean(fb, clear->rgba, clear->depth);
+}
+
+bool Rasterizer::Impl::tileHasRecords(size_t tile) const {
+  for (size_t c = 0; c < activeChunks; ++c)
+    if (!bins[c].tile(tile).empty())
+      return true;
+  return false;
 }
 
 uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
                                          const detail::TileGrid& grid, size_t tile,
-                                         const ClearValues* clear,
-                                         const std::vector<glm::vec3>& lights) const {
+                                         const ClearValues* clear, bool reuse,
+                                         const std::vector<glm::vec3>& lights,
+                                         uint64_t& cleared) const {
   using namespace detail;
-  const int blocksPerTile = grid.tileSize / kBlockSize;
   const int tx = static_cast<int>(tile % grid.tilesX), ty = static_cast<int>(tile / grid.tilesX);
   const TileRect rect{tx * grid.tileSize, ty * grid.tileSize,
                       std::min(fb.width(), (tx + 1) * grid.tileSize),
                       std::min(fb.height(), (ty + 1) * grid.tileSize)};
-  if (clear) // the tile's whole blocks, padding beyond the target's edge included
-    for (int by = rect.y0 / kBlockSize; by < std::min(fb.blocksY(), (ty + 1) * blocksPerTile); ++by)
-      for (int bx = rect.x0 / kBlockSize; bx < std::min(fb.blocksX(), (tx + 1) * blocksPerTile);
-           ++bx)
-        fillPixels(fb, fb.blockOffset(bx, by), kBlockPixels, *clear);
+  // The tile's blocks: cleared unless already clean to the clear's values, then marked clean
+  // when no record is binned here (nothing will write them), or written when one is. Each tile
+  // marks only its own blocks.
+  uint8_t* clean = FramebufferAccess::clean(fb);
+  const bool drawn = tileHasRecords(tile);
+  if (clear || drawn)
+    forEachBlock(fb, grid, tile, [&](size_t b) {
+      if (clear && !(reuse && clean[b])) {
+        fillPixels(fb, b * kBlockPixels, kBlockPixels, *clear);
+        ++cleared;
+      }
+      clean[b] = !drawn;
+    });
+  if (!drawn)
+    return 0;
   uint64_t written = 0;
   ShadeInputs in{};
   // The kernel asks for its bin's records kRecordsAhead ahead, within the bin. The first ones of

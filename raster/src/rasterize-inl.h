@@ -45,9 +45,9 @@ HWY_INLINE uint64_t rasterizeSmall(D d, const TriangleSetup& t, const ShadeInput
   const int N = static_cast<int>(hn::Lanes(d));
   const Modes<kCommon> m{*in.state, in};
   const bool writeDepth = m.writeDepth();
-  float* depth = fb.depthData();
-  uint32_t* color = fb.colorData();
-  uint32_t* prim = fb.primData();
+  float* depth = FramebufferAccess::depth(fb);
+  uint32_t* color = FramebufferAccess::color(fb);
+  uint32_t* prim = FramebufferAccess::prim(fb);
 
   const int shift = x1 - x0 <= 4 ? 2 : x1 - x0 <= 8 ? 3 : 4; // the window: 4, 8 or 16 pixels wide
   const int rows = N >> shift;
@@ -173,9 +173,9 @@ HWY_INLINE uint64_t rasterizeTriangle(const TriangleSetup& t, const ShadeInputs&
       const int ly0 = std::max(y0 - by, 0), ly1 = std::min(y1 - by, kBlockSize);
       const bool wholeBlock = lx0 == 0 && ly0 == 0 && lx1 == kBlockSize && ly1 == kBlockSize;
       const size_t offset = fb.blockOffset(bx / kBlockSize, by / kBlockSize);
-      float* depth = fb.depthData() + offset;
-      uint32_t* color = fb.colorData() + offset;
-      uint32_t* primOut = fb.primData() + offset;
+      float* depth = FramebufferAccess::depth(fb) + offset;
+      uint32_t* color = FramebufferAccess::color(fb) + offset;
+      uint32_t* primOut = FramebufferAccess::prim(fb) + offset;
       // Pixel centres relative to the triangle's reference point, exactly.
       const int rx = bx - t.minX, ry = by - t.minY;
 

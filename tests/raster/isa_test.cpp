@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
@@ -381,6 +382,79 @@ TEST_CASE("malformed draw calls are refused before anything is drawn", "[raster]
   DrawCall textured = good.draw(clipFromWindow(W, H));
   textured.state.shading = Shading::Textured; // no texture, no coordinates
   REQUIRE_THROWS_AS(r.draw(fb, std::span(&textured, 1)), std::invalid_argument);
+}
+
+TEST_CASE("a clear skips only blocks still clean from the last one: frames that move, clear to "
+          "other values, draw without a clear or follow writes from outside match full clears",
+          "[raster]") {
+  // Small triangles in the bottom-left corner of the target, or in the top-right one, so that
+  // the tiles drawn in one frame are empty in the next and the other way round. The target
+  // `got` keeps its clean blocks from frame to frame; `want` is made to forget them before every
+  // frame (its non-const accessor), so every clear writes all of it, as before clean blocks.
+  const int W = 200, H = 150;
+  const glm::dmat4 m = clipFromWindow(W, H);
+  auto meshAt = [](float x0, float y0) {
+    Mesh mesh;
+    for (int i = 0; i < 40; ++i) {
+      const float x = x0 + float(i % 8) * 4.0f, y = y0 + float(i / 8) * 4.0f;
+      mesh.triangle({x, y, 0.1f}, {x + 3.5f, y + 0.5f, 0.2f}, {x + 1.0f, y + 3.0f, 0.3f});
+    }
+    return mesh;
+  };
+  const Mesh low = meshAt(3.0f, 2.0f), high = meshAt(160.0f, 125.0f);
+  const DrawState state{.shading = Shading::Flat, .color = {0.2f, 0.6f, 0.9f, 1.0f}};
+  const ClearValues a{packRgba8(10, 20, 30, 255), 1.0f}, b{packRgba8(40, 50, 60, 255), 0.75f};
+  struct Step {
+    const Mesh* mesh;
+    const ClearValues* clear; // null: drawn over what is there
+    bool poke;                // a pixel of an empty tile written from outside first
+    bool skips;               // whether the clear may skip blocks
+  };
+  const Step steps[] = {
+      {&low, &a, false, true},       {&low, &a, false, true},   {&high, &a, false, true},
+      {&high, &a, false, true},      {&high, &b, false, false}, {&high, &b, true, false},
+      {&low, nullptr, false, false}, {&low, &b, false, true},   {&high, &b, false, true}};
+  for (Isa isa : {Isa::Scalar, bestIsa()})
+    for (int threads : {1, 3}) {
+      Rasterizer r16({.isa = isa, .threads = threads, .tileSize = 16});
+      Rasterizer rAuto({.isa = isa, .threads = threads});
+      Framebuffer got(W, H), want(W, H);
+      const uint64_t blocks = uint64_t(got.blocksX()) * got.blocksY();
+      for (size_t i = 0; i < std::size(steps); ++i) {
+        const Step& st = steps[i];
+        CAPTURE(toString(isa), threads, i);
+        if (st.poke)
+          for (Framebuffer* f : {&got, &want})
+            f->colorData()[f->index(W - 1, 0)] = 0x12345678u;
+        (void)want.colorData();              // forgets its clean blocks
+        Rasterizer& r = i % 2 ? r16 : rAuto; // two tile sizes on one target
+        const DrawCall d = st.mesh->draw(m, state);
+        FrameStats g, w;
+        if (st.clear) {
+          g = r.draw(got, std::span<const DrawCall>(&d, 1), *st.clear);
+          w = r.draw(want, std::span<const DrawCall>(&d, 1), *st.clear);
+          REQUIRE(w.blocksCleared == blocks);
+          if (st.skips && i > 0)
+            REQUIRE(g.blocksCleared < blocks / 2); // most of the target stays clean
+          else
+            REQUIRE(g.blocksCleared == blocks);
+        } else {
+          g = r.draw(got, std::span<const DrawCall>(&d, 1));
+          w = r.draw(want, std::span<const DrawCall>(&d, 1));
+          REQUIRE(g.blocksCleared == 0);
+        }
+        REQUIRE(g.pixelsShaded == w.pixelsShaded);
+        REQUIRE(g.pixelsShaded > 100);
+        requireIdentical(std::as_const(got), std::as_const(want));
+      }
+      // Framebuffer::clear and Rasterizer::clear leave every block clean to their values.
+      got.clear(a.rgba, a.depth);
+      const DrawCall d = low.draw(m, state);
+      REQUIRE(rAuto.draw(got, std::span<const DrawCall>(&d, 1), a).blocksCleared < blocks / 2);
+      rAuto.clear(got, b.rgba, b.depth);
+      REQUIRE(rAuto.draw(got, std::span<const DrawCall>(&d, 1), b).blocksCleared < blocks / 2);
+      REQUIRE(rAuto.draw(got, std::span<const DrawCall>(&d, 1), a).blocksCleared == blocks);
+    }
 }
 
 TEST_CASE("Rasterizer::clear and a draw that clears equal Framebuffer::clear for any thread count",

@@ -9,6 +9,11 @@
 // Storage is internal: pixels are kept in 8 x 8 blocks, each block's 64 pixels
 // contiguous (row-major inside the block), blocks row-major. Use the accessors, or
 // resolve.h for linear, top-down images.
+//
+// The framebuffer remembers which blocks hold the last clear's values with nothing written
+// since, so that a frame that clears to the same values skips them (docs/raster.md, "Clean
+// blocks"). The non-const data accessors hand out the pixels for writing: they make it forget,
+// and the next clear writes every block again.
 #pragma once
 
 #include <cstddef>
@@ -50,6 +55,8 @@ struct CacheLineAllocator {
   }
 };
 
+struct FramebufferAccess;
+
 } // namespace detail
 
 class Framebuffer {
@@ -78,18 +85,56 @@ public:
     return (static_cast<size_t>(by) * blocksX_ + bx) * kBlockPixels;
   }
 
-  uint32_t* colorData() { return color_.data(); }
-  float* depthData() { return depth_.data(); }
-  uint32_t* primData() { return prim_.data(); }
+  // For writing: the framebuffer forgets which blocks are clean (above).
+  uint32_t* colorData() {
+    cleanKnown_ = false;
+    return color_.data();
+  }
+  float* depthData() {
+    cleanKnown_ = false;
+    return depth_.data();
+  }
+  uint32_t* primData() {
+    cleanKnown_ = false;
+    return prim_.data();
+  }
   const uint32_t* colorData() const { return color_.data(); }
   const float* depthData() const { return depth_.data(); }
   const uint32_t* primData() const { return prim_.data(); }
 
 private:
+  friend struct detail::FramebufferAccess;
   int width_, height_, blocksX_, blocksY_;
   std::vector<uint32_t, detail::CacheLineAllocator<uint32_t>> color_;
   std::vector<float, detail::CacheLineAllocator<float>> depth_;
   std::vector<uint32_t, detail::CacheLineAllocator<uint32_t>> prim_;
+  // While cleanKnown_, clean_[b] != 0 says block b holds colour cleanRgba_, depth cleanDepth_
+  // and kNoPrimitive in every pixel, written by nothing since.
+  std::vector<uint8_t> clean_;
+  uint32_t cleanRgba_ = 0;
+  float cleanDepth_ = 0.0f;
+  bool cleanKnown_ = false;
 };
+
+namespace detail {
+
+// The rasteriser's own access: the pixels for writing, and the blocks known clean, which it
+// keeps up to date as it clears and draws (pipeline.cpp).
+struct FramebufferAccess {
+  static uint32_t* color(Framebuffer& fb) { return fb.color_.data(); }
+  static float* depth(Framebuffer& fb) { return fb.depth_.data(); }
+  static uint32_t* prim(Framebuffer& fb) { return fb.prim_.data(); }
+  static uint8_t* clean(Framebuffer& fb) { return fb.clean_.data(); }
+  // Whether the blocks marked clean hold exactly these values.
+  static bool cleanAs(const Framebuffer& fb, uint32_t rgba, float depth);
+  // From now on the blocks marked clean hold these values.
+  static void setClean(Framebuffer& fb, uint32_t rgba, float depth) {
+    fb.cleanRgba_ = rgba;
+    fb.cleanDepth_ = depth;
+    fb.cleanKnown_ = true;
+  }
+};
+
+} // namespace detail
 
 } // namespace raster

@@ -72,6 +72,9 @@ struct FrameStats {
   uint64_t afterCull = 0;    // of those, not back-face culled and not of zero area
   uint64_t clipped = 0;      // submitted triangles that needed real clipping
   uint64_t pixelsShaded = 0; // fragments that passed the depth test
+  // 8 x 8 blocks the frame's clear wrote: those already holding its values, written by nothing
+  // since, are skipped (docs/raster.md, "Clean blocks").
+  uint64_t blocksCleared = 0;
   StageTimes ms;
   // vertex, clip + setup + bin, rasterise; set only with RasterOptions::profile.
   std::array<StageProfile, 3> profile{};
