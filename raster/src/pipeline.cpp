@@ -473,9 +473,12 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   // A clear to the values the framebuffer's clean blocks already hold skips those blocks
   // (docs/raster.md, "Clean blocks").
   const bool reuse = clear && detail::FramebufferAccess::cleanAs(fb, clear->rgba, clear->depth);
+  if (clear && !reuse) // the flags the tiles set mean the new values only once setClean says so
+    detail::FramebufferAccess::forget(fb);
   const uint8_t* clean = detail::FramebufferAccess::clean(fb);
   std::vector<uint64_t> cleared(tiles, 0);
-  // The tiles shared out by their loads (the records binned to them, and a clear's worth more),
+  // The tiles shared out by their loads (the records binned to them, and a clear's worth more
+  // where the tile clears a block),
   // each thread's dense tiles first: the stage then ends on light tiles, which the threads share
   // out as they come free, not on one thread still drawing a dense one. On the paper's scene
   // four tiles of 128 pixels hold almost all of the mummy, 0.4 to 0.7 ms each on one core; taken

@@ -403,49 +403,70 @@ TEST_CASE("a clear skips only blocks still clean from the last one: frames that 
   };
   const Mesh low = meshAt(3.0f, 2.0f), high = meshAt(160.0f, 125.0f);
   const DrawState state{.shading = Shading::Flat, .color = {0.2f, 0.6f, 0.9f, 1.0f}};
-  const ClearValues a{packRgba8(10, 20, 30, 255), 1.0f}, b{packRgba8(40, 50, 60, 255), 0.75f};
+  // b to c changes the depth alone, c to e the colour alone.
+  const ClearValues a{packRgba8(10, 20, 30, 255), 1.0f}, b{packRgba8(40, 50, 60, 255), 0.75f},
+      c{packRgba8(40, 50, 60, 255), 1.0f}, e{packRgba8(70, 80, 90, 255), 1.0f};
+  enum Poke { None, Colour, Depth, Id }; // a pixel of an empty tile written from outside first
   struct Step {
-    const Mesh* mesh;
+    const Mesh* mesh;         // null: no draw call
     const ClearValues* clear; // null: drawn over what is there
-    bool poke;                // a pixel of an empty tile written from outside first
-    bool skips;               // whether the clear may skip blocks
+    Poke poke;
+    bool skips; // whether the clear may skip blocks
   };
   const Step steps[] = {
-      {&low, &a, false, true},       {&low, &a, false, true},   {&high, &a, false, true},
-      {&high, &a, false, true},      {&high, &b, false, false}, {&high, &b, true, false},
-      {&low, nullptr, false, false}, {&low, &b, false, true},   {&high, &b, false, true}};
+      {&low, &a, None, false},      {&low, &a, None, true},   {&high, &a, None, true},
+      {&high, &a, None, true},      {&high, &b, None, false}, {&high, &b, Colour, false},
+      {&low, nullptr, None, false}, {&low, &b, None, true},   {&high, &b, None, true},
+      {&high, &c, None, false},     {&high, &e, None, false}, {&high, &e, Depth, false},
+      {&high, &e, None, true},      {&high, &e, Id, false},   {nullptr, &e, None, true},
+      {&low, &e, None, true}};
   for (Isa isa : {Isa::Scalar, bestIsa()})
     for (int threads : {1, 3}) {
       Rasterizer r16({.isa = isa, .threads = threads, .tileSize = 16});
       Rasterizer rAuto({.isa = isa, .threads = threads});
       Framebuffer got(W, H), want(W, H);
       const uint64_t blocks = uint64_t(got.blocksX()) * got.blocksY();
+      const size_t pixels = blocks * kBlockPixels; // the padding beyond the edge included
       for (size_t i = 0; i < std::size(steps); ++i) {
         const Step& st = steps[i];
         CAPTURE(toString(isa), threads, i);
-        if (st.poke)
-          for (Framebuffer* f : {&got, &want})
-            f->colorData()[f->index(W - 1, 0)] = 0x12345678u;
+        for (Framebuffer* f : {&got, &want}) {
+          const size_t at = f->index(W - 1, 0);
+          if (st.poke == Colour)
+            f->colorData()[at] = 0x12345678u;
+          if (st.poke == Depth)
+            f->depthData()[at] = 0.125f;
+          if (st.poke == Id)
+            f->primData()[at] = 77u;
+        }
         (void)want.colorData();              // forgets its clean blocks
         Rasterizer& r = i % 2 ? r16 : rAuto; // two tile sizes on one target
-        const DrawCall d = st.mesh->draw(m, state);
+        std::vector<DrawCall> d;
+        if (st.mesh)
+          d.push_back(st.mesh->draw(m, state));
         FrameStats g, w;
         if (st.clear) {
-          g = r.draw(got, std::span<const DrawCall>(&d, 1), *st.clear);
-          w = r.draw(want, std::span<const DrawCall>(&d, 1), *st.clear);
+          g = r.draw(got, d, *st.clear);
+          w = r.draw(want, d, *st.clear);
           REQUIRE(w.blocksCleared == blocks);
-          if (st.skips && i > 0)
+          if (st.skips)
             REQUIRE(g.blocksCleared < blocks / 2); // most of the target stays clean
           else
             REQUIRE(g.blocksCleared == blocks);
         } else {
-          g = r.draw(got, std::span<const DrawCall>(&d, 1));
-          w = r.draw(want, std::span<const DrawCall>(&d, 1));
+          g = r.draw(got, d);
+          w = r.draw(want, d);
           REQUIRE(g.blocksCleared == 0);
         }
         REQUIRE(g.pixelsShaded == w.pixelsShaded);
-        REQUIRE(g.pixelsShaded > 100);
-        requireIdentical(std::as_const(got), std::as_const(want));
+        if (st.mesh)
+          REQUIRE(g.pixelsShaded > 100);
+        else
+          REQUIRE(g.pixelsShaded == 0);
+        const Framebuffer &gc = got, &wc = want;
+        REQUIRE(std::equal(gc.colorData(), gc.colorData() + pixels, wc.colorData()));
+        REQUIRE(std::memcmp(gc.depthData(), wc.depthData(), pixels * sizeof(float)) == 0);
+        REQUIRE(std::equal(gc.primData(), gc.primData() + pixels, wc.primData()));
       }
       // Framebuffer::clear and Rasterizer::clear leave every block clean to their values.
       got.clear(a.rgba, a.depth);

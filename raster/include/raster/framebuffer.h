@@ -13,7 +13,8 @@
 // The framebuffer remembers which blocks hold the last clear's values with nothing written
 // since, so that a frame that clears to the same values skips them (docs/raster.md, "Clean
 // blocks"). The non-const data accessors hand out the pixels for writing: they make it forget,
-// and the next clear writes every block again.
+// and the next clear writes every block again. So a pointer they return is for writing only
+// until the next clear or draw of this framebuffer: ask for it again after each.
 #pragma once
 
 #include <cstddef>
@@ -127,6 +128,8 @@ struct FramebufferAccess {
   static uint8_t* clean(Framebuffer& fb) { return fb.clean_.data(); }
   // Whether the blocks marked clean hold exactly these values.
   static bool cleanAs(const Framebuffer& fb, uint32_t rgba, float depth);
+  // No block is known clean until the next setClean.
+  static void forget(Framebuffer& fb) { fb.cleanKnown_ = false; }
   // From now on the blocks marked clean hold these values.
   static void setClean(Framebuffer& fb, uint32_t rgba, float depth) {
     fb.cleanRgba_ = rgba;

@@ -106,7 +106,8 @@ public:
   FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws);
   // The same after clearing fb to `clearFirst`: the result of clear() then draw(), but
   // each tile is cleared by the thread that draws it, just before, while its pixels are
-  // in that core's cache (the clear's time is then part of ms.rasterize).
+  // in that core's cache (the clear's time is then part of ms.rasterize), and only its blocks
+  // that do not still hold these values from the last clear (Framebuffer, "clean blocks").
   FrameStats draw(Framebuffer& fb, std::span<const DrawCall> draws, const ClearValues& clearFirst);
 
   // Framebuffer::clear with the rasteriser's threads (rows of blocks in parallel): the
