@@ -27,8 +27,7 @@ void Framebuffer::clear(uint32_t rgba, float depth) {
   std::fill(color_.begin(), color_.end(), rgba);
   std::fill(depth_.begin(), depth_.end(), depth);
   std::fill(prim_.begin(), prim_.end(), kNoPrimitive);
-  std::fill(clean_.begin(), clean_.end(), uint8_t(1));
-  detail::FramebufferAccess::setClean(*this, rgba, depth);
+  detail::FramebufferAccess::setAllClean(*this, rgba, depth);
 }
 
 namespace detail {

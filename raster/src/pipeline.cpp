@@ -135,15 +135,14 @@ struct Rasterizer::Impl {
                     const detail::TileGrid& grid, const TriangleCuts& cuts, FrameStats& stats);
   void rasterizeTiles(Framebuffer& fb, std::span<const DrawCall> draws,
                       const detail::TileGrid& grid, const ClearValues* clear, FrameStats& stats);
-  // Whether some chunk binned a record to the tile.
-  bool tileHasRecords(size_t tile) const;
   // One tile: (clear ->) rasterise -> depth -> shade every triangle binned to it, in
-  // submission order; the blocks it clears are those not already clean to the clear's values
-  // (`reuse`: the framebuffer's clean blocks hold them). Returns the fragments written, and adds
-  // the blocks cleared to `cleared`.
+  // submission order (`drawn`: some chunk binned a record to it); the blocks it clears are those
+  // not already clean to the clear's values (`reuse`: the framebuffer's clean blocks hold them).
+  // Returns the fragments written, and adds the blocks cleared to `cleared`.
   uint64_t rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
-                         const detail::TileGrid& grid, size_t tile, const ClearValues* clear,
-                         bool reuse, const std::vector<glm::vec3>& lights, uint64_t& cleared) const;
+                         const detail::TileGrid& grid, size_t tile, bool drawn,
+                         const ClearValues* clear, bool reuse, const std::vector<glm::vec3>& lights,
+                         uint64_t& cleared) const;
 };
 
 namespace {
@@ -194,9 +193,7 @@ void Rasterizer::clear(Framebuffer& fb, uint32_t rgba, float depth) {
       fillPixels(fb, static_cast<size_t>(by) * rowPixels, rowPixels, ClearValues{rgba, depth});
     });
   });
-  std::fill_n(detail::FramebufferAccess::clean(fb), size_t(fb.blocksX()) * fb.blocksY(),
-              uint8_t(1));
-  detail::FramebufferAccess::setClean(fb, rgba, depth);
+  detail::FramebufferAccess::setAllClean(fb, rgba, depth);
 }
 
 FrameStats Rasterizer::draw(Framebuffer& fb, std::span<const DrawCall> draws) {
@@ -484,21 +481,22 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
   // four tiles of 128 pixels hold almost all of the mummy, 0.4 to 0.7 ms each on one core; taken
   // in the tiles' order, one thread finished the stage 35 to 90 us after the other at 2 threads
   // (docs/benchmarks.md, the eighth sitting).
-  std::vector<uint64_t> load(tiles, 0);
+  std::vector<uint64_t> records(tiles, 0), load(tiles, 0);
+  for (size_t c = 0; c < activeChunks; ++c)
+    for (size_t t = 0; t < tiles; ++t)
+      records[t] += bins[c].tile(t).size();
   for (size_t t = 0; t < tiles; ++t) {
     bool clears = clear != nullptr;
     if (reuse) {
       clears = false;
       forEachBlock(fb, grid, t, [&](size_t b) { clears = clears || !clean[b]; });
     }
-    load[t] = clears ? kClearLoad : 0;
+    load[t] = records[t] + (clears ? kClearLoad : 0);
   }
-  for (size_t c = 0; c < activeChunks; ++c)
-    for (size_t t = 0; t < tiles; ++t)
-      load[t] += bins[c].tile(t).size();
   detail::forEachAffine(detail::loadShares(load, arena.max_concurrency()), [&](size_t tile) {
     task(taskMs, tile, [&] {
-      written[tile] = rasterizeTile(fb, draws, grid, tile, clear, reuse, lights, cleared[tile]);
+      written[tile] = rasterizeTile(fb, draws, grid, tile, records[tile] > 0, clear, reuse, lights,
+                                    cleared[tile]);
     });
   });
   if (profile)
@@ -511,15 +509,8 @@ void Rasterizer::Impl::rasterizeTiles(Framebuffer& fb, std::span<const DrawCall>
     detail::FramebufferAccess::setClean(fb, clear->rgba, clear->depth);
 }
 
-bool Rasterizer::Impl::tileHasRecords(size_t tile) const {
-  for (size_t c = 0; c < activeChunks; ++c)
-    if (!bins[c].tile(tile).empty())
-      return true;
-  return false;
-}
-
 uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCall> draws,
-                                         const detail::TileGrid& grid, size_t tile,
+                                         const detail::TileGrid& grid, size_t tile, bool drawn,
                                          const ClearValues* clear, bool reuse,
                                          const std::vector<glm::vec3>& lights,
                                          uint64_t& cleared) const {
@@ -532,7 +523,6 @@ uint64_t Rasterizer::Impl::rasterizeTile(Framebuffer& fb, std::span<const DrawCa
   // when no record is binned here (nothing will write them), or written when one is. Each tile
   // marks only its own blocks.
   uint8_t* clean = FramebufferAccess::clean(fb);
-  const bool drawn = tileHasRecords(tile);
   if (clear || drawn)
     forEachBlock(fb, grid, tile, [&](size_t b) {
       if (clear && !(reuse && clean[b])) {

@@ -17,6 +17,7 @@
 // until the next clear or draw of this framebuffer: ask for it again after each.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -135,6 +136,11 @@ struct FramebufferAccess {
     fb.cleanRgba_ = rgba;
     fb.cleanDepth_ = depth;
     fb.cleanKnown_ = true;
+  }
+  // Every block holds these values now (a whole clear): all marked clean to them.
+  static void setAllClean(Framebuffer& fb, uint32_t rgba, float depth) {
+    std::fill(fb.clean_.begin(), fb.clean_.end(), uint8_t(1));
+    setClean(fb, rgba, depth);
   }
 };
 
