@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <bench/harness.h>
 #include <fmt/format.h>
 #include <malloc.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <projection/site.h>
@@ -365,6 +368,73 @@ std::string csvLine(const Row& r) {
                      r.samples, r.group);
 }
 
+std::optional<double> coreToCoreNs() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0)
+    return std::nullopt;
+  int cpu[2] = {-1, -1};
+  for (int c = 0, n = 0; c < CPU_SETSIZE && n < 2; ++c)
+    if (CPU_ISSET(c, &allowed))
+      cpu[n++] = c;
+  if (cpu[1] < 0)
+    return std::nullopt;
+  auto pin = [](int c) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(c, &one);
+    return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+  };
+  cpu_set_t mine;
+  if (pthread_getaffinity_np(pthread_self(), sizeof mine, &mine) != 0)
+    return std::nullopt;
+  // Batches of round trips, within a deadline: on a busy machine a pinned thread may wait for its
+  // CPU, and the measurement then gives up rather than wait.
+  constexpr int kBatches = 7, kRoundTrips = 1000;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(100);
+  struct alignas(64) Line { // the counter alone on its cache line: this thread makes it odd
+    std::atomic<uint32_t> v{0};
+  };
+  auto line = std::make_unique<Line>();
+  std::atomic<bool> ready{false}, stop{false};
+  std::thread other([&] {
+    if (!pin(cpu[1])) {
+      stop = true;
+      return;
+    }
+    ready = true;
+    for (uint32_t i = 0; i < uint32_t(kBatches * kRoundTrips); ++i) {
+      while (line->v.load(std::memory_order_acquire) != 2 * i + 1)
+        if (stop.load(std::memory_order_relaxed))
+          return;
+      line->v.store(2 * i + 2, std::memory_order_release);
+    }
+  });
+  std::vector<double> ns;
+  if (pin(cpu[0])) {
+    while (!ready && !stop && Clock::now() < deadline)
+      std::this_thread::yield();
+    for (uint32_t i = 0; ready && !stop && i < uint32_t(kBatches * kRoundTrips);) {
+      const auto t0 = Clock::now();
+      for (const uint32_t end = i + kRoundTrips; i < end && !stop; ++i) {
+        line->v.store(2 * i + 1, std::memory_order_release);
+        for (uint32_t spins = 0; line->v.load(std::memory_order_acquire) != 2 * i + 2 && !stop;)
+          if (++spins % 4096 == 0 && Clock::now() > deadline)
+            stop = true;
+      }
+      if (!stop)
+        ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
+                     (2.0 * kRoundTrips));
+    }
+  }
+  stop = true;
+  other.join();
+  pthread_setaffinity_np(pthread_self(), sizeof mine, &mine); // as it was
+  if (ns.size() < 3)
+    return std::nullopt;
+  return median(ns);
+}
+
 nlohmann::ordered_json machine() {
   std::string model = "unknown";
   std::ifstream cpu("/proc/cpuinfo");
@@ -378,6 +448,7 @@ nlohmann::ordered_json machine() {
     isas.push_back(std::string(raster::toString(i)));
   const reference::GlInfo gl = reference::glInfo(reference::GlDriver::Llvmpipe);
   const size_t mesa = gl.version.find("Mesa ");
+  const std::optional<double> ns = coreToCoreNs();
   return {{"cpu_model", model},
           {"cores", cores()},
           {"isas", isas},
@@ -385,7 +456,8 @@ nlohmann::ordered_json machine() {
           {"gl_renderer", gl.renderer},
           {"gl_version", gl.version},
           {"mesa_version", mesa == std::string::npos ? "unknown" : gl.version.substr(mesa + 5)},
-          {"embree_version", reference::embreeVersion()}};
+          {"embree_version", reference::embreeVersion()},
+          {"core_to_core_ns", ns ? nlohmann::ordered_json(*ns) : nlohmann::ordered_json()}};
 }
 
 std::vector<Group> amdahlGroups() {
@@ -402,6 +474,13 @@ double Amdahl::projectMs(double cores) const {
   return t;
 }
 
+double Amdahl::projectSharedMs(double cores) const {
+  double t = 0;
+  for (const AmdahlStage& s : stages)
+    t += s.serialMs + std::max((cores >= 2 ? s.taskSum2Ms : s.taskSumMs) / cores, s.taskMaxMs);
+  return t;
+}
+
 double Amdahl::limitMs() const {
   double t = 0;
   for (const AmdahlStage& s : stages)
@@ -412,23 +491,31 @@ double Amdahl::limitMs() const {
 std::string Amdahl::text() const {
   std::string out = fmt::format(
       "{} ({} triangles, {}, {}x{}), ours on 1 thread ({}, {}-pixel tiles as for {} threads), "
-      "profiled, median of {} frames:\n"
-      "  {:<16} {:>6} {:>10} {:>14} {:>13} {:>12}\n",
+      "profiled, median of {} frames (and on 2 threads, the tasks' sum there):\n"
+      "  {:<16} {:>6} {:>10} {:>14} {:>13} {:>12} {:>16}\n",
       scene, triangles, features, width, height, isa, profiledTileSize, kMostCores, frames, "stage",
-      "tasks", "serial ms", "tasks' sum ms", "largest ms", "sum/largest");
+      "tasks", "serial ms", "tasks' sum ms", "largest ms", "sum/largest", "2 threads' sum");
   for (const AmdahlStage& s : stages)
-    out += fmt::format("  {:<16} {:>6} {:>10.3f} {:>14.3f} {:>13.3f} {:>12.1f}\n", s.name, s.tasks,
-                       s.serialMs, s.taskSumMs, s.taskMaxMs,
-                       s.taskMaxMs > 0 ? s.taskSumMs / s.taskMaxMs : 0.0);
+    out += fmt::format("  {:<16} {:>6} {:>10.3f} {:>14.3f} {:>13.3f} {:>12.1f} {:>9.3f} ({:.2f})\n",
+                       s.name, s.tasks, s.serialMs, s.taskSumMs, s.taskMaxMs,
+                       s.taskMaxMs > 0 ? s.taskSumMs / s.taskMaxMs : 0.0, s.taskSum2Ms,
+                       s.taskSumMs > 0 ? s.taskSum2Ms / s.taskSumMs : 0.0);
   out += "  projected ms:";
   for (int p : kProjectedCores)
     out += fmt::format("  {} {:.3f}", p, projectMs(p));
   out += fmt::format("  (limit {:.3f}: at most {:.1f} x one core)\n", limitMs(),
                      projectMs(1) / limitMs());
-  out += fmt::format("  measured, unprofiled: 1 thread {:.3f} ms, 2 threads {:.3f} ms ({:.2f} x; "
-                     "the model: {:.2f} x; {}- and {}-pixel tiles)",
-                     measured1Ms, measured2Ms, measured1Ms / measured2Ms,
-                     projectMs(1) / projectMs(2), tileSize1, tileSize2);
+  out += "  with the 2 threads' sums:";
+  for (int p : kProjectedCores)
+    if (p >= 2)
+      out += fmt::format("  {} {:.3f}", p, projectSharedMs(p));
+  out += "\n";
+  out +=
+      fmt::format("  measured, unprofiled: 1 thread {:.3f} ms, 2 threads {:.3f} ms ({:.2f} x; "
+                  "the model: {:.2f} x, with the 2 threads' sums {:.2f} x; {}- and {}-pixel "
+                  "tiles)",
+                  measured1Ms, measured2Ms, measured1Ms / measured2Ms, projectMs(1) / projectMs(2),
+                  projectSharedMs(1) / projectSharedMs(2), tileSize1, tileSize2);
   return out;
 }
 
@@ -439,10 +526,15 @@ nlohmann::ordered_json Amdahl::json() const {
                   {"tasks", s.tasks},
                   {"serial_ms", s.serialMs},
                   {"task_sum_ms", s.taskSumMs},
-                  {"task_max_ms", s.taskMaxMs}});
-  nlohmann::ordered_json projected = nlohmann::ordered_json::object();
-  for (int p : kProjectedCores)
+                  {"task_max_ms", s.taskMaxMs},
+                  {"task_sum_2_threads_ms", s.taskSum2Ms}});
+  nlohmann::ordered_json projected = nlohmann::ordered_json::object(),
+                         shared = nlohmann::ordered_json::object();
+  for (int p : kProjectedCores) {
     projected[std::to_string(p)] = projectMs(p);
+    if (p >= 2)
+      shared[std::to_string(p)] = projectSharedMs(p);
+  }
   return {{"scene", scene},
           {"triangles", triangles},
           {"features", features},
@@ -452,6 +544,7 @@ nlohmann::ordered_json Amdahl::json() const {
           {"frames", frames},
           {"stages", st},
           {"projected_ms", projected},
+          {"projected_shared_ms", shared},
           {"limit_ms", limitMs()},
           {"profiled_tile_size", profiledTileSize},
           {"tile_size_1_thread", tileSize1},
@@ -470,16 +563,20 @@ Amdahl amdahl(const Group& g, const Options& o) {
                                .threads = 1,
                                .tileSize = raster::autoTileSize(f.width, f.height, kMostCores),
                                .profile = true});
+  raster::Rasterizer profiled2({.isa = isa,
+                                .threads = 2,
+                                .tileSize = raster::autoTileSize(f.width, f.height, kMostCores),
+                                .profile = true});
   raster::Rasterizer one({.isa = isa, .threads = 1});
   raster::Rasterizer two({.isa = isa, .threads = 2});
   const char* names[] = {"vertex", "clip+setup+bin", "rasterise"};
-  std::vector<double> serial[3], sum[3], largest[3], ms1, ms2;
+  std::vector<double> serial[3], sum[3], largest[3], sum2[3], ms1, ms2;
   size_t tasks[3] = {};
   Amdahl a;
   // Rounds, as run(): each configuration one frame per round.
   for (int round = 0; round < o.warmup + o.frames; ++round) {
     const bool timed = round >= o.warmup;
-    for (raster::Rasterizer* r : {&profiled, &one, &two}) {
+    for (raster::Rasterizer* r : {&profiled, &profiled2, &one, &two}) {
       raster::FrameStats st; // the timed frame's, drawn last
       const double ms = timedFrame(o, [&] { st = r->draw(fb, draws, raster::ClearValues{}); });
       if (!timed)
@@ -490,6 +587,9 @@ Amdahl amdahl(const Group& g, const Options& o) {
       } else if (r == &two) {
         ms2.push_back(ms);
         a.tileSize2 = st.tileSize;
+      } else if (r == &profiled2) {
+        for (size_t k = 0; k < 3; ++k)
+          sum2[k].push_back(st.profile[k].taskSumMs);
       } else {
         a.profiledTileSize = st.tileSize;
         for (size_t k = 0; k < 3; ++k) {
@@ -509,7 +609,8 @@ Amdahl amdahl(const Group& g, const Options& o) {
   a.frames = o.frames;
   a.isa = std::string(raster::toString(isa));
   for (size_t k = 0; k < 3; ++k)
-    a.stages.push_back({names[k], tasks[k], median(serial[k]), median(sum[k]), median(largest[k])});
+    a.stages.push_back({names[k], tasks[k], median(serial[k]), median(sum[k]), median(largest[k]),
+                        median(sum2[k])});
   a.measured1Ms = median(ms1);
   a.measured2Ms = median(ms2);
   return a;

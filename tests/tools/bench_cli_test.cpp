@@ -71,9 +71,15 @@ TEST_CASE("rtb bench --quick, tiny: the CSV and the machine report", "[tools][be
   CHECK(at1024.count("ours") == 1);
   CHECK(at1024.count("llvmpipe") == 1);
   const nlohmann::json m = nlohmann::json::parse(slurp(out / "machine.json"));
-  for (const char* k :
-       {"cpu_model", "cores", "isas", "gl_renderer", "mesa_version", "embree_version"})
+  for (const char* k : {"cpu_model", "cores", "isas", "gl_renderer", "mesa_version",
+                        "embree_version", "core_to_core_ns"})
     CHECK(m.contains(k));
+  // A number where the process may run on two CPUs at least (null elsewhere, or where the
+  // measurement ran out of time on a busy machine).
+  if (m.at("cores").get<int>() < 2)
+    CHECK(m.at("core_to_core_ns").is_null());
+  if (!m.at("core_to_core_ns").is_null())
+    CHECK(m.at("core_to_core_ns").get<double>() > 0);
   CHECK_THAT(m.at("gl_renderer").get<std::string>(), Catch::Contains("llvmpipe"));
   CHECK(m.at("rows").get<size_t>() == rows.size() - 1);
   CHECK(m.at("lead_in").get<int>() == 1);    // each timed frame right after an untimed one
@@ -175,5 +181,29 @@ TEST_CASE("rtb bench --amdahl, tiny: each stage's tasks and the projection to mo
       previous = t;
     }
     CHECK(g.at("measured_2_threads_ms").get<double>() > 0);
+    // The model again with each stage's tasks' sum as profiled on 2 threads, from 2 cores on.
+    double shared2 = 0;
+    for (const nlohmann::json& st : g.at("stages")) {
+      const double sum2 = st.at("task_sum_2_threads_ms").get<double>();
+      CHECK(sum2 > 0);
+      shared2 +=
+          st.at("serial_ms").get<double>() + std::max(sum2 / 2, st.at("task_max_ms").get<double>());
+    }
+    CHECK_FALSE(g.at("projected_shared_ms").contains("1"));
+    CHECK(g.at("projected_shared_ms").at("2").get<double>() == Approx(shared2));
+    previous = std::numeric_limits<double>::infinity();
+    for (const char* p : {"2", "4", "8", "16", "32", "64"}) {
+      const double t = g.at("projected_shared_ms").at(p).get<double>();
+      CHECK(t <= previous);
+      CHECK(t >= g.at("limit_ms").get<double>() * (1 - 1e-12));
+      previous = t;
+    }
+  }
+  CHECK_THAT(r.out, Catch::Contains("with the 2 threads' sums:"));
+  // How long the first two CPUs take to hand each other a cache line, where it can be measured.
+  const nlohmann::json& ns = j.at("core_to_core_ns");
+  if (!ns.is_null()) {
+    CHECK(ns.get<double>() > 1);
+    CHECK(ns.get<double>() < 1e5);
   }
 }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,11 +95,15 @@ std::string csvLine(const Row& row);
 // time projected to p cores by
 //     T(p) = sum over the stages of  serial + max(task sum / p, largest task)
 // (Amdahl's law with each loop's granularity: no loop ends before its largest task). The
-// model is checked against the same frame drawn, unprofiled, on 1 and on 2 threads.
+// model is checked against the same frame drawn, unprofiled, on 1 and on 2 threads. The frame is
+// also profiled on 2 threads: each stage's tasks then take longer in all than on one, for the data
+// the threads hand each other through the cores' caches (coreToCoreNs), and projectSharedMs takes
+// that cost into the projection.
 struct AmdahlStage {
   std::string name;
   size_t tasks = 0;
   double serialMs = 0, taskSumMs = 0, taskMaxMs = 0;
+  double taskSum2Ms = 0; // the tasks' sum profiled on 2 threads
 };
 struct Amdahl {
   std::string scene, features;
@@ -112,6 +117,8 @@ struct Amdahl {
   int profiledTileSize = 0, tileSize1 = 0, tileSize2 = 0;
   double measured1Ms = 0, measured2Ms = 0; // unprofiled medians
   double projectMs(double cores) const;
+  // As projectMs, with each stage's tasks' sum as on 2 threads, for 2 cores or more.
+  double projectSharedMs(double cores) const;
   double limitMs() const; // T(infinity): every stage's serial part and largest task
   std::string text() const;
   nlohmann::ordered_json json() const;
@@ -123,8 +130,17 @@ Amdahl amdahl(const Group& group, const Options& options);
 // triangles, Lambert, 1024x768, with every face drawn and with back faces culled.
 std::vector<Group> amdahlGroups();
 
-// The machine: CPU model, cores, ISAs, Mesa (GL_RENDERER, GL_VERSION) and Embree versions.
+// The machine: CPU model, cores, ISAs, Mesa (GL_RENDERER, GL_VERSION) and Embree versions, and
+// core_to_core_ns (coreToCoreNs; null where it cannot be measured).
 nlohmann::ordered_json machine();
+
+// The one-way time, in nanoseconds, of handing a cache line from one core to another: two threads
+// pinned to the first two CPUs this process may run on pass a counter back and forth (the median of
+// a few batches of round trips, halved). nullopt with one CPU, or where the threads cannot be
+// pinned. Cores that share a last-level cache hand lines over in tens of nanoseconds; cores that do
+// not, in one to two hundred: then every line one stage writes on one core and the next reads on
+// the other costs that (docs/benchmarks.md, "More cores").
+std::optional<double> coreToCoreNs();
 
 // The headline figures from rows of headlineSweep() (or any rows holding its groups):
 // frames per second of ours and llvmpipe and their ratio, Embree's trace, thread scaling.
