@@ -30,6 +30,7 @@ add_executable(rtb_tests
   scene/virtual_projector_test.cpp
   reference/crosscheck_test.cpp
   installation/live_test.cpp
+  bench/harness_test.cpp
   tools/bench_cli_test.cpp
   tools/crosscheck_cli_test.cpp
   tools/keystone_cli_test.cpp

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <system_error>
 #include <thread>
 
 #include <bench/harness.h>
@@ -379,57 +380,61 @@ std::optional<double> coreToCoreNs() {
       cpu[n++] = c;
   if (cpu[1] < 0)
     return std::nullopt;
-  auto pin = [](int c) {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(c, &one);
-    return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
-  };
-  cpu_set_t mine;
-  if (pthread_getaffinity_np(pthread_self(), sizeof mine, &mine) != 0)
-    return std::nullopt;
-  // Batches of round trips, within a deadline: on a busy machine a pinned thread may wait for its
-  // CPU, and the measurement then gives up rather than wait.
+  // Two threads of their own, each pinned to one of the CPUs (the caller's CPUs stay as they are):
+  // thread 0 makes the counter odd and times the batches of round trips, thread 1 makes it even.
+  // Both give up at the deadline: on a busy machine a pinned thread may wait long for its CPU.
   constexpr int kBatches = 7, kRoundTrips = 1000;
   const auto deadline = Clock::now() + std::chrono::milliseconds(100);
-  struct alignas(64) Line { // the counter alone on its cache line: this thread makes it odd
+  struct alignas(64) Line { // the counter alone on its cache line
     std::atomic<uint32_t> v{0};
   };
-  auto line = std::make_unique<Line>();
-  std::atomic<bool> ready{false}, stop{false};
-  std::thread other([&] {
-    if (!pin(cpu[1])) {
+  const auto line = std::make_unique<Line>();
+  std::atomic<int> pinned{0};
+  std::atomic<bool> stop{false};
+  std::vector<double> ns;
+  ns.reserve(kBatches);
+  auto body = [&](int k) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu[k], &one);
+    if (pthread_setaffinity_np(pthread_self(), sizeof one, &one) != 0) {
       stop = true;
       return;
     }
-    ready = true;
-    for (uint32_t i = 0; i < uint32_t(kBatches * kRoundTrips); ++i) {
-      while (line->v.load(std::memory_order_acquire) != 2 * i + 1)
-        if (stop.load(std::memory_order_relaxed))
-          return;
-      line->v.store(2 * i + 2, std::memory_order_release);
-    }
-  });
-  std::vector<double> ns;
-  if (pin(cpu[0])) {
-    while (!ready && !stop && Clock::now() < deadline)
-      std::this_thread::yield();
-    for (uint32_t i = 0; ready && !stop && i < uint32_t(kBatches * kRoundTrips);) {
+    ++pinned;
+    while (pinned < 2 && !stop)
+      if (Clock::now() > deadline)
+        stop = true;
+    for (uint32_t i = 0; i < uint32_t(kBatches * kRoundTrips) && !stop;) {
       const auto t0 = Clock::now();
       for (const uint32_t end = i + kRoundTrips; i < end && !stop; ++i) {
-        line->v.store(2 * i + 1, std::memory_order_release);
-        for (uint32_t spins = 0; line->v.load(std::memory_order_acquire) != 2 * i + 2 && !stop;)
+        if (k == 0)
+          line->v.store(2 * i + 1, std::memory_order_release);
+        const uint32_t awaited = k == 0 ? 2 * i + 2 : 2 * i + 1;
+        for (uint32_t spins = 0; line->v.load(std::memory_order_acquire) != awaited && !stop;)
           if (++spins % 4096 == 0 && Clock::now() > deadline)
             stop = true;
+        if (k == 1)
+          line->v.store(2 * i + 2, std::memory_order_release);
       }
-      if (!stop)
+      if (k == 0 && !stop) {
         ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count() /
                      (2.0 * kRoundTrips));
+        if (Clock::now() > deadline)
+          stop = true;
+      }
     }
+  };
+  std::thread first, second;
+  try {
+    first = std::thread(body, 0);
+    second = std::thread(body, 1);
+  } catch (const std::system_error&) { // no thread to be had
+    stop = true;
   }
-  stop = true;
-  other.join();
-  pthread_setaffinity_np(pthread_self(), sizeof mine, &mine); // as it was
+  for (std::thread* t : {&first, &second})
+    if (t->joinable())
+      t->join();
   if (ns.size() < 3)
     return std::nullopt;
   return median(ns);

@@ -38,6 +38,13 @@ std::string runBench(const BenchRequest& req) {
     j["max_triangles"] = o.maxTriangles;
     j["groups"] = nlohmann::ordered_json::array();
     std::string text = "rtb bench --amdahl: where more cores stop helping (docs/benchmarks.md)";
+    const nlohmann::ordered_json& ns = j["core_to_core_ns"];
+    text += ns.is_number()
+                ? fmt::format("\nthe first two cores hand each other a cache line in {:.0f} "
+                              "ns, one way (tens: they share a cache; hundreds: they do not)",
+                              ns.get<double>())
+                : std::string("\nthe time two cores take to hand each other a cache line: "
+                              "not measured here");
     for (const bench::Group& g : bench::amdahlGroups()) {
       const bench::Amdahl a = bench::amdahl(g, o);
       j["groups"].push_back(a.json());

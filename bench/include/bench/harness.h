@@ -135,11 +135,14 @@ std::vector<Group> amdahlGroups();
 nlohmann::ordered_json machine();
 
 // The one-way time, in nanoseconds, of handing a cache line from one core to another: two threads
-// pinned to the first two CPUs this process may run on pass a counter back and forth (the median of
-// a few batches of round trips, halved). nullopt with one CPU, or where the threads cannot be
-// pinned. Cores that share a last-level cache hand lines over in tens of nanoseconds; cores that do
-// not, in one to two hundred: then every line one stage writes on one core and the next reads on
-// the other costs that (docs/benchmarks.md, "More cores").
+// of its own, pinned to the first two CPUs the calling thread may run on, pass a counter back and
+// forth in up to seven batches of 1,000 round trips; the median batch, per hand-over. It keeps
+// both CPUs busy for a few milliseconds and gives up after 100 ms; the caller's own CPUs are left
+// as they are. nullopt with one CPU, where a thread cannot be started or pinned, or when fewer
+// than three batches were timed by then (a busy machine). Cores that share a last-level cache hand
+// lines over in tens of nanoseconds; cores that do not, in one to two hundred: then every line one
+// stage writes on one core and the next reads on the other costs that (docs/benchmarks.md, "More
+// cores"). Two hardware threads of one core (SMT) would measure less still.
 std::optional<double> coreToCoreNs();
 
 // The headline figures from rows of headlineSweep() (or any rows holding its groups):
