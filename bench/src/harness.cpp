@@ -472,18 +472,27 @@ std::vector<Group> amdahlGroups() {
   return g;
 }
 
-double Amdahl::projectMs(double cores) const {
+namespace {
+
+// T(p) over the stages, each stage's tasks' sum the one-thread one, or (twoThreadSums, for 2 cores
+// or more) the one profiled on 2 threads.
+double project(const std::vector<AmdahlStage>& stages, double cores, bool twoThreadSums) {
   double t = 0;
-  for (const AmdahlStage& s : stages)
-    t += s.serialMs + std::max(s.taskSumMs / cores, s.taskMaxMs);
+  for (const AmdahlStage& s : stages) {
+    const double sum = twoThreadSums && cores >= 2 ? s.taskSum2Ms : s.taskSumMs;
+    t += s.serialMs + std::max(sum / cores, s.taskMaxMs);
+  }
   return t;
 }
 
+} // namespace
+
+double Amdahl::projectMs(double cores) const {
+  return project(stages, cores, false);
+}
+
 double Amdahl::projectSharedMs(double cores) const {
-  double t = 0;
-  for (const AmdahlStage& s : stages)
-    t += s.serialMs + std::max((cores >= 2 ? s.taskSum2Ms : s.taskSumMs) / cores, s.taskMaxMs);
-  return t;
+  return project(stages, cores, true);
 }
 
 double Amdahl::limitMs() const {
